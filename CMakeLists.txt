@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.20)
+project(shimmy VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g")
+
+option(SHIMMY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHIMMY_MPI "Share sweep cases among MPI ranks" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+                    -Wno-unused-parameter -Werror -D_XOPEN_SOURCE=700)
+if(SHIMMY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_library(CVODE_LIB sundials_cvode REQUIRED)
+find_library(NVECSERIAL_LIB sundials_nvecserial REQUIRED)
+find_library(SUNLINSOLDENSE_LIB sundials_sunlinsoldense REQUIRED)
+find_library(SUNMATRIXDENSE_LIB sundials_sunmatrixdense REQUIRED)
+find_path(CVODE_INCLUDE cvode/cvode.h REQUIRED)
+find_library(M_LIB m)
+
+# RG-1 is compiled in from examples/rg1.ini: one source of truth.
+file(READ ${CMAKE_SOURCE_DIR}/examples/rg1.ini SHIMMY_RG1_TEXT)
+string(REPLACE "\\" "\\\\" SHIMMY_RG1_TEXT "${SHIMMY_RG1_TEXT}")
+string(REPLACE "\"" "\\\"" SHIMMY_RG1_TEXT "${SHIMMY_RG1_TEXT}")
+string(REPLACE "\n" "\\n\"\n\"" SHIMMY_RG1_TEXT "${SHIMMY_RG1_TEXT}")
+configure_file(${CMAKE_SOURCE_DIR}/src/rg1_text.c.in ${CMAKE_BINARY_DIR}/rg1_text.c @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/rg1.ini)
+
+file(GLOB SHIMMY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+add_library(shimmy STATIC ${SHIMMY_SOURCES} ${CMAKE_BINARY_DIR}/rg1_text.c)
+target_include_directories(shimmy PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${CVODE_INCLUDE})
+target_link_libraries(shimmy PUBLIC PkgConfig::INIH PkgConfig::CJSON PkgConfig::LAPACKE OpenMP::OpenMP_C
+                      ${CVODE_LIB} ${NVECSERIAL_LIB} ${SUNLINSOLDENSE_LIB} ${SUNMATRIXDENSE_LIB} ${M_LIB})
+
+file(GLOB SHIMMY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
+add_executable(shimmy_cli ${SHIMMY_CLI_SOURCES})
+set_target_properties(shimmy_cli PROPERTIES OUTPUT_NAME shimmy)
+target_include_directories(shimmy_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(shimmy_cli PRIVATE shimmy)
+
+if(SHIMMY_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_compile_definitions(shimmy PUBLIC SHIMMY_HAVE_MPI=1)
+  target_link_libraries(shimmy PUBLIC MPI::MPI_C)
+endif()
+
+enable_testing()
+file(GLOB SHIMMY_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
+foreach(src ${SHIMMY_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE shimmy)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "SHIMMY_BIN=$<TARGET_FILE:shimmy_cli>;SHIMMY_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_NUM_THREADS=2"
+    TIMEOUT 900)
+endforeach()
+# Shell-level tests of the CLI (exit codes, messages, files), one script each.
+file(GLOB SHIMMY_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
+foreach(script ${SHIMMY_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:shimmy_cli> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+endforeach()
+
+file(GLOB SHIMMY_BENCH CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)
+foreach(src ${SHIMMY_BENCH})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE shimmy)
+endforeach()

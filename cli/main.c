@@ -1,0 +1,50 @@
+/* shimmy: command-line front end. Each subcommand lives in cli/cmd_*.c. */
+#include <stdio.h>
+#include <string.h>
+
+#include "commands.h"
+#include "shimmy.h"
+
+static void usage(FILE *f)
+{
+    fputs("usage: shimmy COMMAND [ARGS]\n"
+          "\n"
+          "commands:\n"
+          "  simulate [CONFIG] [--set S.K=V]... [--out DIR] [--no-plot]\n"
+          "                      touchdown of a gear (RG-1 without CONFIG)\n"
+          "  contact CONFIG [--method M] | --curves DIR\n"
+          "                      friction resultants of a spot (CSV on stdin/stdout)\n"
+          "  sweep CONFIG --vary S.K=SPEC... --out DIR [--jobs N] [--resume]\n"
+          "                      parameter study over touchdowns\n"
+          "  stability [CONFIG] [--speed A:B:N] [--map S.K=SPEC] [--out DIR]\n"
+          "                      classical shimmy stability (non-holonomic tyre)\n"
+          "  assess [CONFIG]     classical verdict and friction touchdown side by side\n"
+          "\n"
+          "Exit status: 0 ok, 2 bad input or configuration, 1 any other failure.\n",
+          f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version")) {
+        puts("shimmy 0.1.0");
+        return 0;
+    }
+    if (!strcmp(cmd, "contact")) return cmd_contact(argc - 1, argv + 1);
+    if (!strcmp(cmd, "simulate")) return cmd_simulate(argc - 1, argv + 1);
+    if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
+    if (!strcmp(cmd, "stability")) return cmd_stability(argc - 1, argv + 1);
+    if (!strcmp(cmd, "assess")) return cmd_assess(argc - 1, argv + 1);
+    fprintf(stderr, "shimmy: unknown command '%s'\n", cmd);
+    usage(stderr);
+    return 2;
+}

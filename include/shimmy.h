@@ -1,0 +1,326 @@
+/* shimmy: touchdown shimmy of main landing gears with multi-component anisotropic dry friction.
+ *
+ * One public header. Conventions are those of shared/MODEL.md: SI units, forces and torques on
+ * the wheel from the runway, spot frame (xi1 along the heading, xi2 to its left).
+ *
+ * Style: a constant model (shimmy_config, shimmy_model) is read-only while a run goes; each run
+ * owns its state. Every call that can fail returns an int status (shimmy_status) and, where an
+ * error sink is given, a message saying what, where and what was expected.
+ */
+#ifndef SHIMMY_H
+#define SHIMMY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ============================================================================================
+ * Status and errors
+ * ========================================================================================== */
+
+typedef enum {
+    SHIMMY_OK = 0,
+    SHIMMY_EINVAL = 1,      /* an argument out of its domain */
+    SHIMMY_ECONFIG = 2,     /* a configuration file or override is wrong */
+    SHIMMY_EIO = 3,         /* a file could not be read or written */
+    SHIMMY_ENOMEM = 4,      /* out of memory */
+    SHIMMY_ESOLVER = 5,     /* the time integrator failed */
+    SHIMMY_ELAPACK = 6,     /* an eigenvalue computation failed */
+    SHIMMY_EINTERRUPTED = 7 /* stopped by a signal or a callback */
+} shimmy_status;
+
+/* Human-readable name of a status code. */
+const char *shimmy_status_string(int status);
+
+#define SHIMMY_MESSAGE_MAX 1024
+
+/* Where a failing call leaves its message; callers may pass NULL to discard it. */
+typedef struct {
+    int status;
+    char message[SHIMMY_MESSAGE_MAX];
+} shimmy_error;
+
+/* Set err (if not NULL) to status and a printf-formatted message; returns status. */
+int shimmy_error_set(shimmy_error *err, int status, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ============================================================================================
+ * Contact spot and dry friction (MODEL.md section 2; paper eqs. 7-19)
+ * ========================================================================================== */
+
+typedef enum {
+    SHIMMY_PRESSURE_UNIFORM = 0, /* sigma0 = N/(pi a b) */
+    SHIMMY_PRESSURE_HERTZ = 1,   /* sigma0 ~ (1 - s^2)^(1/2) */
+    SHIMMY_PRESSURE_POWER = 2    /* sigma0 ~ (1 - s^2)^p */
+} shimmy_pressure;
+
+typedef enum {
+    SHIMMY_FRICTION_EXACT = 0,    /* the reference: integrals over the spot, to round-off */
+    SHIMMY_FRICTION_TABLE = 1,    /* exact values tabulated on the sphere of directions */
+    SHIMMY_FRICTION_PADE = 2,     /* first-order Zhuravlev-Kireenkov laws, extended */
+    SHIMMY_FRICTION_ELLIPSOID = 3 /* ellipsoidal limit surface, as multibody engines use */
+} shimmy_friction_method;
+
+/* The spot at one instant: shape, pressure profile, friction tensor and load. */
+typedef struct {
+    double a, b;              /* semi-axes along the heading and across it, m */
+    shimmy_pressure pressure; /* pressure profile sigma0 */
+    double exponent;          /* p of sigma0 ~ (1-s^2)^p: 0 uniform, 0.5 Hertz, any p >= 0 power */
+    double f1, f2;            /* principal values of the friction tensor (eq. 12) */
+    double h;                 /* rolling-friction coefficient, 1/m: sigma = sigma0 (1 + h xi1) (eq. 13) */
+    double N;                 /* normal load, N */
+    double delta;             /* regularisation speed for v -> 0, m/s (0: none) */
+} shimmy_spot;
+
+/* Resultants on the wheel in the spot frame. */
+typedef struct {
+    double F1, F2; /* friction force, N */
+    double Mz;     /* friction torque about the vertical through the spot centre, N m */
+    double N;      /* normal reaction (eq. 14), N */
+    double My;     /* rolling-friction torque (eq. 15), N m */
+} shimmy_contact_load;
+
+/* A friction law prepared for one pressure profile and a range of aspect ratios b/a
+ * (tables, moments). Read-only once made: evaluations from many threads are safe. */
+typedef struct shimmy_friction shimmy_friction;
+
+/* Name of a method ("exact", "table", "pade", "ellipsoid"); NULL for an unknown code. */
+const char *shimmy_friction_method_name(shimmy_friction_method method);
+
+/* Parse a method name; returns SHIMMY_EINVAL for an unknown name. */
+int shimmy_friction_method_parse(const char *name, shimmy_friction_method *method);
+
+/* Check a spot against MODEL.md's domain (a, b > 0, f > 0, |h| a <= 1, N >= 0, p >= 0, delta >= 0). */
+int shimmy_spot_check(const shimmy_spot *spot, shimmy_error *err);
+
+/* Prepare `method` for spots shaped like `spot`, with b/a anywhere in [aspect_min, aspect_max]. */
+int shimmy_friction_make(shimmy_friction_method method, const shimmy_spot *spot, double aspect_min,
+                         double aspect_max, shimmy_friction **out, shimmy_error *err);
+
+/* Free a prepared friction law (NULL is allowed). */
+void shimmy_friction_delete(shimmy_friction *friction);
+
+/* Method a prepared law was made for. */
+shimmy_friction_method shimmy_friction_get_method(const shimmy_friction *friction);
+
+/* Resultants for spot kinematics (v1, v2) of the contact centre and spin omega, spot frame. */
+void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *spot, double v1,
+                          double v2, double omega, shimmy_contact_load *out);
+
+/* One-shot exact resultants (no preparation kept); for tests and tools. */
+int shimmy_contact_exact(const shimmy_spot *spot, double v1, double v2, double omega,
+                         shimmy_contact_load *out, shimmy_error *err);
+
+/* ============================================================================================
+ * Configuration (INI files, read with inih)
+ * ========================================================================================== */
+
+#define SHIMMY_TABLE_MAX 64
+
+/* A piecewise-linear table y(x), x strictly increasing; n == 0 means "not given". */
+typedef struct {
+    int n;
+    double x[SHIMMY_TABLE_MAX];
+    double y[SHIMMY_TABLE_MAX];
+} shimmy_table;
+
+/* Value of a table at x, held constant outside its range. */
+double shimmy_table_eval(const shimmy_table *table, double x);
+
+typedef enum {
+    SHIMMY_LOAD_CONSTANT = 0, /* N = normal_load (the paper) */
+    SHIMMY_LOAD_RAMP = 1,     /* N rises linearly from load_initial to normal_load over load_rise_time */
+    SHIMMY_LOAD_TABLE = 2     /* N(t) from load_table */
+} shimmy_load_kind;
+
+/* [contact]: the spot, its friction, the normal load and how they vary. */
+typedef struct {
+    shimmy_spot spot;               /* values at the nominal load (and constants) */
+    shimmy_friction_method method;  /* friction method of simulations; default table */
+    shimmy_load_kind load;          /* how N varies with time */
+    double load_initial;            /* N at t = 0 for the ramp */
+    double load_rise_time;          /* s, for the ramp */
+    shimmy_table load_table;        /* N(t), for SHIMMY_LOAD_TABLE */
+    shimmy_table a_of_N, b_of_N;    /* semi-axes against load (n == 0: constant) */
+    shimmy_table f1_of_N, f2_of_N;  /* friction coefficients against load (n == 0: constant) */
+} shimmy_contact_config;
+
+/* [gear]: MODEL.md section 3. Damping is stored as coefficients whatever the file gave. */
+typedef struct {
+    double m;                 /* wheel mass, kg */
+    double Jx0, Jy0, Jz0, Jx0z0; /* wheel inertias, kg m^2 (Jy0: spin axis) */
+    double l;                 /* lever of lateral bending, m */
+    double alpha;             /* inclination of the gear axis, rad (file: degrees, key alpha_deg) */
+    double tv;                /* lateral offset of the wheel along the axle, m */
+    double e;                 /* trail of the contact centre, m, positive forward */
+    double R;                 /* rolling radius, m */
+    double cx, cy, cg;        /* stiffnesses N/m, N/m, N m/rad */
+    double kdx, kdy, kdg;     /* viscous damping N s/m, N s/m, N m s/rad */
+    double zeta_x, zeta_y, zeta_g; /* damping as fractions of critical, NaN if given as kd */
+} shimmy_gear;
+
+/* [run]: the touchdown run. */
+typedef struct {
+    double V;                 /* aircraft speed, m/s */
+    double t_end;             /* s */
+    double rtol, atol;        /* CVODE tolerances */
+    double output_step;       /* s between output rows */
+    double x0, y0, gamma0;    /* initial disturbances, m, m, rad */
+    double xdot0, ydot0, gammadot0; /* their rates */
+    double max_step;          /* s, 0: CVODE chooses */
+} shimmy_run;
+
+typedef enum {
+    SHIMMY_TYRE_SCHLIPPE = 0, /* first-order relaxation (straight tangent) */
+    SHIMMY_TYRE_KELDYSH = 1   /* Keldysh: lateral deflection and twist */
+} shimmy_tyre_model;
+
+/* [tyre]: the classical elastic tyre of the non-holonomic models (MODEL.md section 6). */
+typedef struct {
+    shimmy_tyre_model model;
+    double cornering_stiffness;  /* N/rad */
+    double relaxation_length;    /* m */
+    double aligning_stiffness;   /* N m/rad */
+    double half_length;          /* contact half-length, m */
+    double damping;              /* tyre lateral damping, N s/m */
+    double speed_min, speed_max; /* speed range of the stability analysis, m/s */
+    int speed_count;             /* points in that range */
+} shimmy_tyre;
+
+/* A whole configuration: what one file describes. Plain data, freely copied. */
+typedef struct {
+    shimmy_contact_config contact;
+    shimmy_gear gear;
+    shimmy_run run;
+    shimmy_tyre tyre;
+    int has_gear, has_run, has_tyre; /* which sections the file had */
+    char source[512];                /* the file it came from, for messages */
+} shimmy_config;
+
+/* What a caller requires of a file: a bit set of sections. */
+enum {
+    SHIMMY_NEED_CONTACT = 1,
+    SHIMMY_NEED_GEAR = 2,
+    SHIMMY_NEED_RUN = 4,
+    SHIMMY_NEED_TYRE = 8
+};
+
+/* Read an INI file into cfg, checking every key; `need` lists the sections that must be there. */
+int shimmy_config_load(const char *path, int need, shimmy_config *cfg, shimmy_error *err);
+
+/* Same, from text in memory; `name` stands for the file in messages. */
+int shimmy_config_load_string(const char *text, const char *name, int need, shimmy_config *cfg,
+                              shimmy_error *err);
+
+/* The reference gear RG-1 (examples/rg1.ini, compiled in). */
+int shimmy_config_rg1(shimmy_config *cfg, shimmy_error *err);
+
+/* The text of examples/rg1.ini as compiled in. */
+const char *shimmy_config_rg1_text(void);
+
+/* Override one key, "section.key=value" or (section.key, value), with the file's validation. */
+int shimmy_config_set(shimmy_config *cfg, const char *assignment, shimmy_error *err);
+
+/* Check cross-key consistency (mass matrix positive definite, tables, ranges) after overrides. */
+int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err);
+
+/* ============================================================================================
+ * Gear model (MODEL.md section 3; paper eqs. 1-6, 9)
+ * ========================================================================================== */
+
+/* State vector layout: q = (x, y, gamma, beta), then qdot. */
+enum { SHIMMY_NQ = 4, SHIMMY_NSTATE = 8 };
+enum { SHIMMY_X = 0, SHIMMY_Y = 1, SHIMMY_GAMMA = 2, SHIMMY_BETA = 3 };
+
+/* Spot at time t for a configuration: load, semi-axes and friction from the tables. */
+void shimmy_spot_at(const shimmy_contact_config *contact, double t, shimmy_spot *spot);
+
+/* ============================================================================================
+ * Touchdown simulation (CVODE)
+ * ========================================================================================== */
+
+/* Scalar results of one touchdown: what summary.json holds. NaN where undefined. */
+typedef struct {
+    double spinup_time;                 /* first time slip w reaches 0, s (NaN: not within t_end) */
+    double max_abs_nx_g, t_max_nx, max_abs_nx_after_spinup_g;
+    double max_abs_ny_g, t_max_ny, max_abs_ny_after_spinup_g;
+    double max_abs_x, max_abs_y, max_abs_gamma;
+    double beat_period_y;               /* slow envelope period of y, s (NaN: none) */
+    double energy_error;                /* max |energy balance residual| / energy scale */
+    long rhs_evaluations, steps;
+    double wall_seconds;
+} shimmy_summary;
+
+/* Columns of the time series, in this order. */
+enum {
+    SHIMMY_COL_T = 0, SHIMMY_COL_X, SHIMMY_COL_Y, SHIMMY_COL_GAMMA, SHIMMY_COL_BETA_DOT,
+    SHIMMY_COL_W, SHIMMY_COL_NX, SHIMMY_COL_NY, SHIMMY_COL_FX, SHIMMY_COL_FY, SHIMMY_COL_MZ,
+    SHIMMY_COL_N, SHIMMY_COL_MY, SHIMMY_COL_XDOT, SHIMMY_COL_YDOT, SHIMMY_COL_GAMMA_DOT,
+    SHIMMY_COL_KINETIC, SHIMMY_COL_POTENTIAL, SHIMMY_COL_WORK_AIRCRAFT,
+    SHIMMY_COL_FRICTION_DISSIPATION, SHIMMY_COL_DAMPING_DISSIPATION, SHIMMY_COL_ENERGY_RESIDUAL,
+    SHIMMY_NCOL
+};
+
+/* Name of a time-series column (CSV header). */
+const char *shimmy_column_name(int column);
+
+/* Rows of a time series, row-major, SHIMMY_NCOL doubles a row. */
+typedef struct {
+    size_t rows, capacity;
+    double *data;
+} shimmy_timeseries;
+
+/* Free the rows of a time series (the struct itself is the caller's). */
+void shimmy_timeseries_free(shimmy_timeseries *ts);
+
+/* Called now and then during a run with the time reached; return non-zero to stop the run. */
+typedef int (*shimmy_progress_fn)(void *user, double t, double t_end);
+
+/* Options of one run that are not part of the model. */
+typedef struct {
+    shimmy_timeseries *series;   /* where to store rows (NULL: summary only, faster) */
+    shimmy_progress_fn progress; /* NULL: none */
+    void *progress_user;
+} shimmy_sim_options;
+
+/* Run one touchdown of cfg; fills summary (and options->series). */
+int shimmy_simulate(const shimmy_config *cfg, const shimmy_sim_options *options,
+                    shimmy_summary *summary, shimmy_error *err);
+
+/* ============================================================================================
+ * Output: CSV, JSON, plots. Every file is written to a temporary name and renamed.
+ * ========================================================================================== */
+
+/* Write a time series as CSV with a header row. */
+int shimmy_write_timeseries_csv(const char *path, const shimmy_timeseries *ts, shimmy_error *err);
+
+/* Write a summary as JSON (cJSON), null for NaN. */
+int shimmy_write_summary_json(const char *path, const shimmy_summary *summary,
+                              const shimmy_config *cfg, shimmy_error *err);
+
+/* Open `path`.tmp for writing; pair with shimmy_file_commit or shimmy_file_abort. */
+FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err);
+
+/* Close and rename the temporary file onto path. */
+int shimmy_file_commit(FILE *f, const char *tmp_path, const char *path, shimmy_error *err);
+
+/* Close and remove the temporary file. */
+void shimmy_file_abort(FILE *f, const char *tmp_path);
+
+/* Create a directory (and parents) if missing. */
+int shimmy_mkdir_p(const char *path, shimmy_error *err);
+
+/* Run gnuplot on a script (text); the script's outputs are written by gnuplot itself. */
+int shimmy_gnuplot(const char *script, shimmy_error *err);
+
+/* Print a double so that it reads back to the same value (%.17g, "nan" as given). */
+int shimmy_fprint_double(FILE *f, double x);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SHIMMY_H */

@@ -1,0 +1,51 @@
+/* [tyre]: the classical elastic tyre of the non-holonomic shimmy models (MODEL.md 6). */
+#include <stdbool.h>
+
+#include "config_internal.h"
+
+#define OFF(field) offsetof(shimmy_config, field)
+
+static const char *const tyre_models[] = {"schlippe", "keldysh", NULL};
+
+static const cfg_key tyre_keys[] = {
+    {"model", CFG_ENUM, OFF(tyre.model), 0, 0, 0, tyre_models, "classical tyre model"},
+    {"cornering_stiffness", CFG_DOUBLE, OFF(tyre.cornering_stiffness), 0, 1e12,
+     CFG_REQUIRED | CFG_LO_OPEN, NULL, "cornering stiffness, N/rad"},
+    {"relaxation_length", CFG_DOUBLE, OFF(tyre.relaxation_length), 0, 100,
+     CFG_REQUIRED | CFG_LO_OPEN, NULL, "relaxation length, m"},
+    {"aligning_stiffness", CFG_DOUBLE, OFF(tyre.aligning_stiffness), -1e12, 1e12, CFG_REQUIRED,
+     NULL, "aligning stiffness, N m/rad"},
+    {"half_length", CFG_DOUBLE, OFF(tyre.half_length), 0, 10, CFG_REQUIRED, NULL,
+     "contact half-length, m"},
+    {"damping", CFG_DOUBLE, OFF(tyre.damping), 0, 1e12, CFG_REQUIRED, NULL,
+     "tyre lateral damping, N s/m"},
+    {"speed_min", CFG_DOUBLE, OFF(tyre.speed_min), 0, 1e4, CFG_LO_OPEN, NULL,
+     "lowest speed of the stability analysis, m/s"},
+    {"speed_max", CFG_DOUBLE, OFF(tyre.speed_max), 0, 1e4, CFG_LO_OPEN, NULL,
+     "highest speed of the stability analysis, m/s"},
+    {"speed_count", CFG_INT, OFF(tyre.speed_count), 2, 1e6, 0, NULL,
+     "number of speeds in that range"},
+};
+
+static int tyre_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen *seen,
+                       shimmy_error *err)
+{
+    shimmy_tyre *t = &cfg->tyre;
+    /* Documented defaults: von Schlippe, 1..100 m/s in 400 steps (docs/config.md). */
+    if (!seen->line[cfg_key_index(sec, "model")])
+        t->model = SHIMMY_TYRE_SCHLIPPE;
+    if (!seen->line[cfg_key_index(sec, "speed_min")])
+        t->speed_min = 1;
+    if (!seen->line[cfg_key_index(sec, "speed_max")])
+        t->speed_max = 100;
+    if (!seen->line[cfg_key_index(sec, "speed_count")])
+        t->speed_count = 400;
+    if (!(t->speed_max > t->speed_min))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s:%d: [tyre] speed_max = %g: expected more than speed_min = %g",
+                                seen->file, seen->section_line, t->speed_max, t->speed_min);
+    return SHIMMY_OK;
+}
+
+const cfg_section shimmy_cfg_tyre = {"tyre", SHIMMY_NEED_TYRE, OFF(has_tyre), tyre_keys,
+                                     (int)(sizeof tyre_keys / sizeof *tyre_keys), tyre_finish};

@@ -1,0 +1,68 @@
+/* Internal interface of the contact friction engine (not installed).
+ *
+ * Every friction method reduces to eight dimensionless moments of one spot shape. With
+ * u(xi) = v(xi)/|v(xi)| the unit sliding direction (MODEL.md section 2), sigma0 the pressure
+ * at h = 0 with integral N, and lengths in units of a:
+ *
+ *   m[0] = int u1 sigma0 dS / N            m[4] = int u1 (xi1/a) sigma0 dS / N
+ *   m[1] = int u2 sigma0 dS / N            m[5] = int u2 (xi1/a) sigma0 dS / N
+ *   m[2] = int (xi2/a) u1 sigma0 dS / N    m[6] = int (xi2/a) u1 (xi1/a) sigma0 dS / N
+ *   m[3] = int (xi1/a) u2 sigma0 dS / N    m[7] = int (xi1/a) u2 (xi1/a) sigma0 dS / N
+ *
+ * so that with sigma = sigma0 (1 + h xi1) (eq. 13) and f = diag(f1, f2) (eq. 12):
+ *   F1 = -f1 N (m0 + h a m4),  F2 = -f2 N (m1 + h a m5),
+ *   Mz =  f1 N a (m2 + h a m6) - f2 N a (m3 + h a m7).
+ * The moments depend only on the aspect b/a, the exponent p and the direction of (v1, v2, a omega):
+ * anisotropy, load, size and rolling shift enter afterwards, exactly.
+ */
+#ifndef SHIMMY_CONTACT_INTERNAL_H
+#define SHIMMY_CONTACT_INTERNAL_H
+
+#include "shimmy.h"
+
+enum { CONTACT_NMOMENTS = 8 };
+
+/* A spot shape in units of a: ellipse of semi-axes 1 and aspect, pressure (1 - s^2)^p. */
+typedef struct {
+    double aspect;   /* b/a */
+    double p;        /* pressure exponent */
+    double beta0;    /* int_{-1}^{1} (1 - u^2)^p du */
+    double beta2;    /* int_{-1}^{1} u^2 (1 - u^2)^p du */
+    double norm;     /* (p + 1)/(pi aspect): sigma0/N in units of a */
+} contact_shape;
+
+/* Fill a shape for aspect b/a and exponent p. */
+void contact_shape_init(contact_shape *shape, double aspect, double p);
+
+/* Exact moments for kinematics (v1, v2, aw = a*omega), not all zero. */
+void contact_moments_exact(const contact_shape *shape, double v1, double v2, double aw,
+                           double m[CONTACT_NMOMENTS]);
+
+/* Resultants from moments for an actual spot (applies f, N, a, h; adds N and My). */
+void contact_load_from_moments(const shimmy_spot *spot, const double m[CONTACT_NMOMENTS],
+                               shimmy_contact_load *out);
+
+/* ---- fast methods (contact_table.c, contact_laws.c) ---- */
+
+typedef struct contact_table contact_table;
+
+/* Tabulate exact moments on the sphere of directions for aspects in [aspect_min, aspect_max]. */
+int contact_table_make(double aspect_min, double aspect_max, double p, contact_table **out,
+                       shimmy_error *err);
+
+/* Free a table (NULL allowed). */
+void contact_table_delete(contact_table *table);
+
+/* Interpolated moments at aspect (within the table's range) for (v1, v2, aw), not all zero. */
+void contact_table_moments(const contact_table *table, double aspect, double v1, double v2,
+                           double aw, double m[CONTACT_NMOMENTS]);
+
+/* First-order Pade law moments (circle law of MODEL.md, extended; see docs/contact.md). */
+void contact_pade_moments(const contact_shape *shape, double v1, double v2, double aw,
+                          double m[CONTACT_NMOMENTS]);
+
+/* Ellipsoidal limit-surface moments (MODEL.md; MuJoCo's elliptic cone, Leine-Glocker). */
+void contact_ellipsoid_moments(const contact_shape *shape, double v1, double v2, double aw,
+                               double m[CONTACT_NMOMENTS]);
+
+#endif

@@ -1,0 +1,105 @@
+/* File helpers: every output goes to a temporary name and is renamed when complete, so a
+ * reader never sees a half-written file. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "shimmy.h"
+
+FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err)
+{
+    /* pid in the name: parallel writers of the same path never share a temporary. */
+    int n = snprintf(tmp_path, tmp_size, "%s.%ld.tmp", path, (long)getpid());
+    if (n < 0 || (size_t)n >= tmp_size) {
+        shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", path);
+        return NULL;
+    }
+    FILE *f = fopen(tmp_path, "w");
+    if (!f)
+        shimmy_error_set(err, SHIMMY_EIO, "%s: cannot open for writing: %s", tmp_path,
+                         strerror(errno));
+    return f;
+}
+
+int shimmy_file_commit(FILE *f, const char *tmp_path, const char *path, shimmy_error *err)
+{
+    int bad = ferror(f);
+    if (fflush(f) != 0)
+        bad = 1;
+    if (fclose(f) != 0)
+        bad = 1;
+    if (bad) {
+        remove(tmp_path);
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: write failed: %s", path, strerror(errno));
+    }
+    if (rename(tmp_path, path) != 0) {
+        int e = errno;
+        remove(tmp_path);
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", path, tmp_path,
+                                strerror(e));
+    }
+    return SHIMMY_OK;
+}
+
+void shimmy_file_abort(FILE *f, const char *tmp_path)
+{
+    if (f)
+        fclose(f);
+    remove(tmp_path);
+}
+
+int shimmy_mkdir_p(const char *path, shimmy_error *err)
+{
+    char buf[4096];
+    size_t len = strlen(path);
+    if (len == 0 || len >= sizeof buf)
+        return shimmy_error_set(err, SHIMMY_EINVAL, "bad directory name '%s'", path);
+    memcpy(buf, path, len + 1);
+    for (size_t i = 1; i <= len; i++) {
+        if (buf[i] == '/' || buf[i] == '\0') {
+            char c = buf[i];
+            buf[i] = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot create directory: %s", buf,
+                                        strerror(errno));
+            buf[i] = c;
+        }
+    }
+    struct stat st;
+    if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: not a directory", path);
+    return SHIMMY_OK;
+}
+
+int shimmy_gnuplot(const char *script, shimmy_error *err)
+{
+    /* gnuplot reads the script on stdin; its messages go to our stderr, never into data on stdout. */
+    FILE *p = popen("gnuplot 1>&2", "w");
+    if (!p)
+        return shimmy_error_set(err, SHIMMY_EIO, "cannot start gnuplot: %s", strerror(errno));
+    fputs(script, p);
+    int rc = pclose(p);
+    if (rc == -1)
+        return shimmy_error_set(err, SHIMMY_EIO, "gnuplot: %s", strerror(errno));
+    if (rc != 0)
+        return shimmy_error_set(err, SHIMMY_EIO,
+                                "gnuplot failed (exit status %d); is gnuplot installed? "
+                                "(apt-get install gnuplot-nox)",
+                                WIFEXITED(rc) ? WEXITSTATUS(rc) : rc);
+    return SHIMMY_OK;
+}
+
+int shimmy_fprint_double(FILE *f, double x)
+{
+    if (isnan(x))
+        return fputs("nan", f);
+    if (isinf(x))
+        return fputs(x > 0 ? "inf" : "-inf", f);
+    return fprintf(f, "%.17g", x);
+}
