@@ -69,7 +69,7 @@ static int missing(const cfg_section *sec, const cfg_seen *seen, const char *key
     cfg_key_expect(&sec->keys[k], expect, sizeof expect);
     if (seen->section_line > 0)
         return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "%s:%d: [%s] missing key '%s'%s: expected %s", seen->file,
+                                "%s:%d: section [%s] has no key '%s'%s: expected %s", seen->file,
                                 seen->section_line, sec->name, key, why, expect);
     return shimmy_error_set(err, SHIMMY_ECONFIG, "%s: missing section [%s] (key '%s'%s: %s)",
                             seen->file, sec->name, key, why, expect);
@@ -409,6 +409,7 @@ typedef struct {
     cfg_seen seen[NSECTIONS];
     /* reader over text in memory, counting lines (Debian's inih gives the handler no line) */
     const char *cursor;
+    int header_line; /* line of the last [section] header */
 } load_ctx;
 
 static char *reader(char *str, int num, void *stream)
@@ -425,6 +426,11 @@ static char *reader(char *str, int num, void *stream)
     }
     str[i] = '\0';
     ctx->line++;
+    const char *c = str;
+    while (*c == ' ' || *c == '\t')
+        c++;
+    if (*c == '[')
+        ctx->header_line = ctx->line;
     return str;
 }
 
@@ -448,7 +454,7 @@ static int handler(void *user, const char *section, const char *name, const char
         s++;
     cfg_seen *seen = &ctx->seen[s];
     if (seen->section_line == 0)
-        seen->section_line = ctx->line;
+        seen->section_line = ctx->header_line ? ctx->header_line : ctx->line;
     int k = cfg_key_index(sec, name);
     if (k < 0) {
         key_list(sec, list, sizeof list);

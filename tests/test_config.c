@@ -1,0 +1,310 @@
+/* Configuration: every kind of bad input is refused with file, line, key and expectation;
+ * good input gives the values written (damping from fractions recomputed independently). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "shimmy.h"
+
+enum { ALL = SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN | SHIMMY_NEED_TYRE };
+
+/* RG-1's text with the line that starts with `key =` replaced by `line` (NULL: deleted).
+ * Returns the 1-based line number of that key, 0 if absent. */
+static int edit_rg1(const char *key, const char *line, char *out, size_t size)
+{
+    const char *src = shimmy_config_rg1_text();
+    size_t klen = strlen(key), n = 0;
+    int lineno = 0, found = 0;
+    while (*src) {
+        const char *eol = strchr(src, '\n');
+        size_t len = eol ? (size_t)(eol - src + 1) : strlen(src);
+        lineno++;
+        int match = strncmp(src, key, klen) == 0 && (src[klen] == ' ' || src[klen] == '=');
+        if (match && !found) {
+            found = lineno;
+            if (line)
+                n += (size_t)snprintf(out + n, size - n, "%s\n", line);
+            else
+                n += (size_t)snprintf(out + n, size - n, ";\n"); /* keep line numbers */
+        } else {
+            n += (size_t)snprintf(out + n, size - n, "%.*s", (int)len, src);
+        }
+        src += len;
+    }
+    return found;
+}
+
+/* Load text and expect a configuration error whose message has all the given parts. */
+static void expect_error(const char *text, const char *what, const char *part1, const char *part2,
+                         const char *part3)
+{
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    int rc = shimmy_config_load_string(text, "case.ini", ALL, &cfg, &err);
+    CHECK(rc == SHIMMY_ECONFIG, "%s: status %d (%s)", what, rc, err.message);
+    CHECK(strstr(err.message, "case.ini") != NULL, "%s: no file name in '%s'", what, err.message);
+    const char *parts[3] = {part1, part2, part3};
+    for (int i = 0; i < 3; i++)
+        if (parts[i])
+            CHECK(strstr(err.message, parts[i]) != NULL, "%s: '%s' not in '%s'", what, parts[i],
+                  err.message);
+}
+
+static void test_rg1_values(void)
+{
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    int rc = shimmy_config_rg1(&cfg, &err);
+    CHECK(rc == SHIMMY_OK, "RG-1 loads: %s", err.message);
+    CHECK_NEAR(cfg.gear.m, 150, 0, "m");
+    CHECK_NEAR(cfg.gear.alpha, 5 * M_PI / 180, 1e-15, "alpha in radians");
+    CHECK_NEAR(cfg.contact.spot.a, 0.08, 0, "a");
+    CHECK_NEAR(cfg.contact.spot.exponent, 0.5, 0, "Hertz exponent");
+    CHECK(cfg.contact.spot.pressure == SHIMMY_PRESSURE_HERTZ, "hertz");
+    CHECK(cfg.contact.load == SHIMMY_LOAD_CONSTANT, "constant load by default");
+    CHECK(cfg.has_gear && cfg.has_run && cfg.has_tyre, "sections present");
+    /* MODEL.md 5: 4 % of critical on each coordinate alone. */
+    double ca = cos(cfg.gear.alpha), sa = sin(cfg.gear.alpha), tc = 0.30 * ca;
+    double Jg = 150 * tc * tc + 7 * sa * sa + 7 * ca * ca;
+    CHECK_NEAR(cfg.gear.kdx, 2 * 0.04 * sqrt(8.5e5 * 150), 1e-9, "k_dx");
+    CHECK_NEAR(cfg.gear.kdy, 2 * 0.04 * sqrt(4.9e5 * (150 + 7 / (4 * ca * ca))), 1e-9, "k_dy");
+    CHECK_NEAR(cfg.gear.kdg, 2 * 0.04 * sqrt(1.8e5 * Jg), 1e-9, "k_dgamma");
+}
+
+static void test_value_errors(void)
+{
+    char text[8192];
+    struct {
+        const char *key, *line, *part;
+    } cases[] = {
+        {"semi_axis_a", "semi_axis_a = 0", "semi_axis_a"},
+        {"semi_axis_a", "semi_axis_a = -0.1", "semi_axis_a"},
+        {"semi_axis_b", "semi_axis_b = 0", "semi_axis_b"},
+        {"f1", "f1 = 0", "f1"},
+        {"f2", "f2 = -0.5", "f2"},
+        {"f1", "f1 = abc", "expected a number"},
+        {"f1", "f1 = 0.6x", "f1"},
+        {"f1", "f1 = nan", "f1"},
+        {"normal_load", "normal_load = -1", "normal_load"},
+        {"pressure", "pressure = elliptic", "one of 'uniform', 'hertz', 'power'"},
+        {"method", "method = magic", "method"},
+        {"mass", "mass = 0", "mass"},
+        {"radius", "radius = ", "radius"},
+        {"speed", "speed = 1e400", "speed"},
+        {"rtol", "rtol = 1", "rtol"},
+        {"speed_count", "speed_count = 2.5", "whole number"},
+        {"zeta_x", "zeta_x = -0.1", "zeta_x"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        int line = edit_rg1(cases[i].key, cases[i].line, text, sizeof text);
+        CHECK(line > 0, "key %s in RG-1", cases[i].key);
+        char where[32];
+        snprintf(where, sizeof where, "case.ini:%d:", line);
+        expect_error(text, cases[i].line, where, cases[i].part, "expected");
+    }
+}
+
+static void test_missing_keys(void)
+{
+    const char *required[] = {"pressure", "rolling_h", "normal_load", "regularisation",
+                              "semi_axis_a", "semi_axis_b", "f1", "f2",
+                              "mass", "J_y0", "lever_l", "alpha_deg", "t_v", "trail_e",
+                              "radius", "c_x", "c_y", "c_gamma", "zeta_x", "speed", "t_end",
+                              "cornering_stiffness", "relaxation_length"};
+    char text[8192];
+    for (size_t i = 0; i < sizeof required / sizeof *required; i++) {
+        CHECK(edit_rg1(required[i], NULL, text, sizeof text) > 0, "%s in RG-1", required[i]);
+        char quoted[64];
+        snprintf(quoted, sizeof quoted, "has no key '%s'", required[i]);
+        expect_error(text, required[i], quoted, "expected", NULL);
+    }
+}
+
+static void test_structure_errors(void)
+{
+    char text[8192];
+    int line = edit_rg1("f2", "f2 = 0.5\nfriction = 0.6", text, sizeof text);
+    char where[32];
+    snprintf(where, sizeof where, "case.ini:%d:", line + 1);
+    expect_error(text, "unknown key", where, "unknown key 'friction'", "f1");
+
+    line = edit_rg1("f2", "f2 = 0.5\n[brakes]\nforce = 1", text, sizeof text);
+    snprintf(where, sizeof where, "case.ini:%d:", line + 2);
+    expect_error(text, "unknown section", where, "unknown section [brakes]", "[contact]");
+
+    line = edit_rg1("f2", "f2 = 0.5\nf2 = 0.4", text, sizeof text);
+    snprintf(where, sizeof where, "case.ini:%d:", line + 1);
+    expect_error(text, "duplicate key", where, "given twice", NULL);
+
+    line = edit_rg1("f2", "this line has no equals sign", text, sizeof text);
+    snprintf(where, sizeof where, "case.ini:%d:", line);
+    expect_error(text, "unparsable line", where, "cannot parse", NULL);
+
+    /* Cross-key rules. */
+    edit_rg1("rolling_h", "rolling_h = 20", text, sizeof text); /* 20 * 0.08 = 1.6 > 1 */
+    expect_error(text, "|h| a > 1", "rolling_h", "|h| a <= 1", NULL);
+    edit_rg1("rolling_h", "rolling_h = -12.5", text, sizeof text); /* exactly 1: allowed */
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    CHECK(shimmy_config_load_string(text, "ok.ini", ALL, &cfg, &err) == SHIMMY_OK,
+          "|h| a = 1 is allowed: %s", err.message);
+    edit_rg1("pressure", "pressure = hertz\npressure_exponent = 2", text, sizeof text);
+    expect_error(text, "exponent without power", "pressure_exponent", "not 'power'", NULL);
+    edit_rg1("pressure", "pressure = power", text, sizeof text);
+    expect_error(text, "power without exponent", "has no key 'pressure_exponent'", NULL, NULL);
+    edit_rg1("pressure", "pressure = power\npressure_exponent = -1", text, sizeof text);
+    expect_error(text, "negative exponent", "pressure_exponent", "expected", NULL);
+    edit_rg1("zeta_x", "zeta_x = 0.04\nk_dx = 100", text, sizeof text);
+    expect_error(text, "zeta and k_d", "'k_dx' and 'zeta_x'", "one of them", NULL);
+    edit_rg1("f1", "f1 = 0.6\nf1_table = 0:0.5, 1e4:0.6", text, sizeof text);
+    expect_error(text, "scalar and table", "'f1' and 'f1_table'", NULL, NULL);
+    edit_rg1("f1", "f1_table = 0:0.5, 0:0.6", text, sizeof text);
+    expect_error(text, "table x not increasing", "f1_table", "increasing", NULL);
+    edit_rg1("normal_load", "normal_load = 1e4\nload = ramp\nload_initial = 0", text, sizeof text);
+    expect_error(text, "ramp without rise time", "has no key 'load_rise_time'", NULL, NULL);
+    edit_rg1("normal_load", "normal_load = 1e4\nload_rise_time = 0.1", text, sizeof text);
+    expect_error(text, "rise time without ramp", "load_rise_time", "not 'ramp'", NULL);
+
+    /* A mass matrix that is not positive definite: no torsional inertia at all. */
+    edit_rg1("t_v", "t_v = 0", text, sizeof text);
+    char text2[8192], text3[8192];
+    snprintf(text2, sizeof text2, "%s", text);
+    char *p = strstr(text2, "J_x0 = 7");
+    CHECK(p != NULL, "J_x0 line");
+    if (p) memcpy(p, "J_x0 = 0", 8);
+    p = strstr(text2, "J_z0 = 7");
+    CHECK(p != NULL, "J_z0 line");
+    if (p) memcpy(p, "J_z0 = 0", 8);
+    expect_error(text2, "singular mass matrix", "not positive definite", NULL, NULL);
+    /* Strong product of inertia: J_gamma J_x0 < J_x0z0^2 in effect. */
+    snprintf(text3, sizeof text3, "%s", shimmy_config_rg1_text());
+    p = strstr(text3, "J_x0z0 = 0");
+    CHECK(p != NULL, "J_x0z0 line");
+    if (p) memcpy(p, "J_x0z0=90", 9);
+    expect_error(text3, "indefinite mass matrix", "not positive definite", NULL, NULL);
+
+    /* A missing section that the caller needs. */
+    const char *only_contact = "[contact]\nsemi_axis_a = 0.08\nsemi_axis_b = 0.06\npressure = "
+                               "uniform\nf1 = 0.6\nf2 = 0.6\nrolling_h = 0\nnormal_load = 1\n"
+                               "regularisation = 0\n";
+    CHECK(shimmy_config_load_string(only_contact, "c.ini", SHIMMY_NEED_CONTACT, &cfg, &err) ==
+              SHIMMY_OK,
+          "contact-only file for a contact-only caller: %s", err.message);
+    CHECK(!cfg.has_gear, "no gear");
+    expect_error(only_contact, "missing [gear]", "missing section [gear]", NULL, NULL);
+}
+
+static void test_file_errors(void)
+{
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    int rc = shimmy_config_load("/nonexistent/dir/x.ini", ALL, &cfg, &err);
+    CHECK(rc == SHIMMY_EIO, "missing file: %d", rc);
+    CHECK(strstr(err.message, "/nonexistent/dir/x.ini") != NULL, "names the file: %s", err.message);
+    /* A real file round trip: same values as from memory. */
+    char path[] = "/tmp/shimmy_test_config_XXXXXX";
+    int fd = mkstemp(path);
+    CHECK(fd >= 0, "mkstemp");
+    FILE *f = fdopen(fd, "w");
+    fputs(shimmy_config_rg1_text(), f);
+    fclose(f);
+    shimmy_config a, b;
+    CHECK(shimmy_config_load(path, ALL, &a, &err) == SHIMMY_OK, "file load: %s", err.message);
+    CHECK(shimmy_config_rg1(&b, &err) == SHIMMY_OK, "rg1");
+    CHECK(a.gear.kdy == b.gear.kdy && a.contact.spot.f2 == b.contact.spot.f2, "same values");
+    CHECK(strcmp(a.source, path) == 0, "source recorded");
+    remove(path);
+}
+
+static void test_overrides(void)
+{
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    shimmy_config_rg1(&cfg, &err);
+    CHECK(shimmy_config_set(&cfg, "contact.f1=0.8", &err) == SHIMMY_OK, "set f1: %s", err.message);
+    CHECK(cfg.contact.spot.f1 == 0.8, "f1 now 0.8");
+    double kdx = cfg.gear.kdx;
+    CHECK(shimmy_config_set(&cfg, "gear.c_x=3.4e6", &err) == SHIMMY_OK, "set c_x");
+    CHECK_NEAR(cfg.gear.kdx, 2 * kdx, 1e-9 * kdx, "zeta damping follows the stiffness");
+    CHECK(shimmy_config_set(&cfg, "gear.k_dx=123", &err) == SHIMMY_OK, "set k_dx");
+    CHECK(shimmy_config_set(&cfg, "gear.c_x=8.5e5", &err) == SHIMMY_OK, "set c_x again");
+    CHECK(cfg.gear.kdx == 123, "a coefficient stays as given");
+    CHECK(shimmy_config_set(&cfg, "gear.alpha_deg=10", &err) == SHIMMY_OK, "set alpha");
+    CHECK_NEAR(cfg.gear.alpha, 10 * M_PI / 180, 1e-15, "alpha");
+
+    shimmy_config before = cfg;
+    const char *bad[][2] = {
+        {"contact.f1=0", "f1"},
+        {"contact.f1", "SECTION.KEY=VALUE"},
+        {"f1=0.5", "SECTION.KEY=VALUE"},
+        {"contakt.f1=0.5", "unknown section"},
+        {"contact.fx=0.5", "unknown key 'fx'"},
+        {"contact.rolling_h=20", "|h| a <= 1"},
+        {"contact.pressure_exponent=2", "power"},
+        {"run.speed=fast", "expected a number"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        int rc = shimmy_config_set(&cfg, bad[i][0], &err);
+        CHECK(rc == SHIMMY_ECONFIG, "%s refused (%d)", bad[i][0], rc);
+        CHECK(strstr(err.message, bad[i][1]) != NULL, "%s: '%s' in '%s'", bad[i][0], bad[i][1],
+              err.message);
+        CHECK(strstr(err.message, "--set") != NULL, "names --set: %s", err.message);
+    }
+    CHECK(memcmp(&before, &cfg, sizeof cfg) == 0, "failed overrides leave the config unchanged");
+    CHECK(shimmy_config_set(&cfg, "contact.pressure=power", &err) == SHIMMY_OK, "to power");
+    CHECK(shimmy_config_set(&cfg, "contact.pressure_exponent=2", &err) == SHIMMY_OK, "exponent");
+    CHECK(cfg.contact.spot.exponent == 2, "p = 2");
+    CHECK(shimmy_config_set(&cfg, "contact.pressure=uniform", &err) == SHIMMY_OK, "to uniform");
+    CHECK(cfg.contact.spot.exponent == 0, "uniform fixes p = 0");
+}
+
+static void test_tables_and_loads(void)
+{
+    char text[8192];
+    edit_rg1("normal_load",
+             "normal_load = 20000\nload = ramp\nload_initial = 2000\nload_rise_time = 0.5",
+             text, sizeof text);
+    char text2[8192];
+    snprintf(text2, sizeof text2, "%s", text);
+    char t3[8192];
+    /* a(N) table replacing the scalar */
+    char *p = strstr(text2, "semi_axis_a = 0.08");
+    CHECK(p != NULL, "a line");
+    size_t pre = p ? (size_t)(p - text2) : 0;
+    snprintf(t3, sizeof t3, "%.*ssemi_axis_a_table = 0:0.04, 1e4:0.08, 2e4:0.10\n%s", (int)pre,
+             text2, p ? strchr(p, '\n') + 1 : "");
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    int rc = shimmy_config_load_string(t3, "t.ini", ALL, &cfg, &err);
+    CHECK(rc == SHIMMY_OK, "ramp + table: %s", err.message);
+    shimmy_spot s;
+    shimmy_spot_at(&cfg.contact, 0.0, &s);
+    CHECK_NEAR(s.N, 2000, 1e-9, "N(0)");
+    CHECK_NEAR(s.a, 0.04 + 0.2 * 0.04, 1e-12, "a(2000 N)");
+    shimmy_spot_at(&cfg.contact, 0.25, &s);
+    CHECK_NEAR(s.N, 11000, 1e-9, "N(0.25)");
+    CHECK_NEAR(s.a, 0.08 + 0.1 * 0.02, 1e-12, "a(11000 N)");
+    shimmy_spot_at(&cfg.contact, 3.0, &s);
+    CHECK_NEAR(s.N, 20000, 1e-9, "N after the rise");
+    CHECK_NEAR(s.a, 0.10, 1e-12, "a at the last node");
+    CHECK_NEAR(s.b, 0.06, 0, "b constant");
+    /* |h| a is checked against the largest a of the table: 12 * 0.10 > 1 */
+    CHECK(shimmy_config_set(&cfg, "contact.rolling_h=11", &err) == SHIMMY_ECONFIG,
+          "h against the table's largest a");
+    shimmy_table t = {.n = 1, .x = {5}, .y = {7}};
+    CHECK(shimmy_table_eval(&t, -1) == 7 && shimmy_table_eval(&t, 99) == 7, "one-node table");
+}
+
+int main(void)
+{
+    test_rg1_values();
+    test_value_errors();
+    test_missing_keys();
+    test_structure_errors();
+    test_file_errors();
+    test_overrides();
+    test_tables_and_loads();
+    return check_report("test_config");
+}
