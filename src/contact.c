@@ -1,0 +1,263 @@
+/* Contact spot and dry friction: validation, method dispatch, regularisation (MODEL.md sec. 2).
+ *
+ * Every method yields the eight dimensionless moments of contact_internal.h; this file turns
+ * them into resultants (friction tensor, load, size and rolling shift enter exactly) and
+ * regularises. Regularisation is the same for every method and acts on the resultants: with
+ * q = sqrt(v1^2 + v2^2 + (a omega)^2) the homogeneous F and Mz are multiplied by
+ * q / sqrt(q^2 + delta^2), q == 0 gives no friction. It keeps the direction of the exact law
+ * (so friction still never does positive work) and only softens the jump at rest. N and My do
+ * not depend on the kinematics.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "contact_internal.h"
+
+#define PI 3.14159265358979323846
+
+struct shimmy_friction {
+    shimmy_friction_method method;
+    double p;                       /* pressure exponent it was prepared for */
+    double aspect_min, aspect_max;  /* range of b/a */
+    contact_shape shape;            /* beta0, beta2 for p (aspect set per evaluation) */
+    contact_table *table;           /* SHIMMY_FRICTION_TABLE only */
+};
+
+static const char *const method_names[] = {"exact", "table", "pade", "ellipsoid"};
+
+const char *shimmy_friction_method_name(shimmy_friction_method method)
+{
+    if ((int)method < 0 || (int)method >= (int)(sizeof method_names / sizeof *method_names))
+        return NULL;
+    return method_names[method];
+}
+
+int shimmy_friction_method_parse(const char *name, shimmy_friction_method *method)
+{
+    for (int k = 0; k < (int)(sizeof method_names / sizeof *method_names); k++) {
+        if (name && !strcmp(name, method_names[k])) {
+            *method = (shimmy_friction_method)k;
+            return SHIMMY_OK;
+        }
+    }
+    return SHIMMY_EINVAL;
+}
+
+int shimmy_spot_check(const shimmy_spot *s, shimmy_error *err)
+{
+    /* Written as !(x > 0) so that NaN fails too. */
+    if (!(s->a > 0.0) || !isfinite(s->a))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "spot: a = %g: expected a finite semi-axis > 0 m",
+                                s->a);
+    if (!(s->b > 0.0) || !isfinite(s->b))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "spot: b = %g: expected a finite semi-axis > 0 m",
+                                s->b);
+    if (!(s->f1 > 0.0) || !isfinite(s->f1))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "spot: f1 = %g: expected a finite friction coefficient > 0",
+                                s->f1);
+    if (!(s->f2 > 0.0) || !isfinite(s->f2))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "spot: f2 = %g: expected a finite friction coefficient > 0",
+                                s->f2);
+    if (!(s->N >= 0.0) || !isfinite(s->N))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "spot: N = %g: expected a finite normal load >= 0 N",
+                                s->N);
+    if (!isfinite(s->h) || !(fabs(s->h) * s->a <= 1.0))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "spot: h = %g 1/m with a = %g m gives |h| a = %g: expected |h| a <= 1 "
+                                "(pressure >= 0 on the spot)",
+                                s->h, s->a, fabs(s->h) * s->a);
+    if (!(s->delta >= 0.0) || !isfinite(s->delta))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "spot: delta = %g: expected a finite regularisation speed >= 0 m/s",
+                                s->delta);
+    switch (s->pressure) {
+    case SHIMMY_PRESSURE_UNIFORM:
+        if (s->exponent != 0.0)
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "spot: exponent = %g with uniform pressure: expected 0", s->exponent);
+        break;
+    case SHIMMY_PRESSURE_HERTZ:
+        if (s->exponent != 0.5)
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "spot: exponent = %g with Hertz pressure: expected 0.5", s->exponent);
+        break;
+    case SHIMMY_PRESSURE_POWER:
+        if (!(s->exponent >= 0.0) || !(s->exponent <= 50.0))
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "spot: exponent = %g: expected a pressure exponent p in [0, 50]",
+                                    s->exponent);
+        break;
+    default:
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "spot: pressure = %d: expected uniform (0), hertz (1) or power (2)",
+                                (int)s->pressure);
+    }
+    return SHIMMY_OK;
+}
+
+void contact_shape_init(contact_shape *shape, double aspect, double p)
+{
+    shape->aspect = aspect;
+    shape->p = p;
+    /* beta0 = B(1/2, p+1); by recurrence from p = 0 or 1/2 where 2p is a modest integer. */
+    double beta0;
+    const double twop = 2.0 * p;
+    if (twop == floor(twop) && twop <= 100.0) {
+        const int n = (int)twop;
+        double pk = (n % 2) ? 0.5 : 0.0;
+        beta0 = (n % 2) ? PI / 2.0 : 2.0;
+        while (pk + 0.5 < p) {
+            pk += 1.0;
+            beta0 *= 2.0 * pk / (2.0 * pk + 1.0); /* B(1/2, p+1) = B(1/2, p) 2p/(2p+1) */
+        }
+    } else {
+        beta0 = exp(lgamma(0.5) + lgamma(p + 1.0) - lgamma(p + 1.5));
+    }
+    shape->beta0 = beta0;
+    shape->beta2 = beta0 / (2.0 * p + 3.0);
+    shape->norm = (p + 1.0) / (PI * aspect);
+}
+
+void contact_load_from_moments(const shimmy_spot *spot, const double m[CONTACT_NMOMENTS],
+                               shimmy_contact_load *out)
+{
+    const double N = spot->N, a = spot->a, ha = spot->h * spot->a;
+    out->F1 = -spot->f1 * N * (m[0] + ha * m[4]);
+    out->F2 = -spot->f2 * N * (m[1] + ha * m[5]);
+    out->Mz = spot->f1 * N * a * (m[2] + ha * m[6]) - spot->f2 * N * a * (m[3] + ha * m[7]);
+    out->N = N;
+    out->My = -spot->h * N * a * a / (2.0 * (spot->exponent + 2.0)); /* eq. 15 */
+}
+
+/* The regularisation of the file comment; returns 0 when there is no motion at all. */
+static int regularise(const shimmy_spot *spot, double v1, double v2, double omega,
+                      shimmy_contact_load *out)
+{
+    const double aw = spot->a * omega;
+    const double q = sqrt(v1 * v1 + v2 * v2 + aw * aw);
+    if (!(q > 0.0)) {
+        out->F1 = out->F2 = out->Mz = 0.0;
+        return 0;
+    }
+    if (spot->delta > 0.0) {
+        const double s = q / sqrt(q * q + spot->delta * spot->delta);
+        out->F1 *= s;
+        out->F2 *= s;
+        out->Mz *= s;
+    }
+    return 1;
+}
+
+static void no_friction(const shimmy_spot *spot, shimmy_contact_load *out)
+{
+    static const double zero[CONTACT_NMOMENTS] = {0};
+    contact_load_from_moments(spot, zero, out);
+}
+
+int shimmy_contact_exact(const shimmy_spot *spot, double v1, double v2, double omega,
+                         shimmy_contact_load *out, shimmy_error *err)
+{
+    int status = shimmy_spot_check(spot, err);
+    if (status)
+        return status;
+    if (!isfinite(v1) || !isfinite(v2) || !isfinite(omega))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "contact: kinematics (v1, v2, omega) = (%g, %g, %g): expected finite values",
+                                v1, v2, omega);
+    const double aw = spot->a * omega;
+    if (v1 == 0.0 && v2 == 0.0 && aw == 0.0) {
+        no_friction(spot, out);
+        return SHIMMY_OK;
+    }
+    contact_shape shape;
+    double m[CONTACT_NMOMENTS];
+    contact_shape_init(&shape, spot->b / spot->a, spot->exponent);
+    contact_moments_exact(&shape, v1, v2, aw, m);
+    contact_load_from_moments(spot, m, out);
+    regularise(spot, v1, v2, omega, out);
+    return SHIMMY_OK;
+}
+
+int shimmy_friction_make(shimmy_friction_method method, const shimmy_spot *spot, double aspect_min,
+                         double aspect_max, shimmy_friction **out, shimmy_error *err)
+{
+    *out = NULL;
+    int status = shimmy_spot_check(spot, err);
+    if (status)
+        return status;
+    if (!shimmy_friction_method_name(method))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "friction: method = %d: expected exact, table, pade or ellipsoid",
+                                (int)method);
+    if (!(aspect_min > 0.0) || !isfinite(aspect_min) || !(aspect_max >= aspect_min) ||
+        !isfinite(aspect_max))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "friction: aspect range [%g, %g]: expected 0 < aspect_min <= aspect_max",
+                                aspect_min, aspect_max);
+    shimmy_friction *fr = calloc(1, sizeof *fr);
+    if (!fr)
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "friction: out of memory");
+    fr->method = method;
+    fr->p = spot->exponent;
+    fr->aspect_min = aspect_min;
+    fr->aspect_max = aspect_max;
+    contact_shape_init(&fr->shape, spot->b / spot->a, fr->p);
+    if (method == SHIMMY_FRICTION_TABLE) {
+        status = contact_table_make(aspect_min, aspect_max, fr->p, &fr->table, err);
+        if (status) {
+            free(fr);
+            return status;
+        }
+    }
+    *out = fr;
+    return SHIMMY_OK;
+}
+
+void shimmy_friction_delete(shimmy_friction *friction)
+{
+    if (!friction)
+        return;
+    contact_table_delete(friction->table);
+    free(friction);
+}
+
+shimmy_friction_method shimmy_friction_get_method(const shimmy_friction *friction)
+{
+    return friction->method;
+}
+
+/* The prepared law fixes the pressure exponent; the spot gives size, load, f, h and delta.
+ * Aspects outside the prepared range are held at its ends for the table (callers size the
+ * range from their a(N), b(N) tables). */
+void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *spot, double v1,
+                          double v2, double omega, shimmy_contact_load *out)
+{
+    const double aw = spot->a * omega;
+    if (v1 == 0.0 && v2 == 0.0 && aw == 0.0) {
+        no_friction(spot, out);
+        return;
+    }
+    double m[CONTACT_NMOMENTS];
+    contact_shape shape = friction->shape;
+    shape.aspect = spot->b / spot->a;
+    shape.norm = (shape.p + 1.0) / (PI * shape.aspect);
+    switch (friction->method) {
+    case SHIMMY_FRICTION_TABLE: {
+        const double asp = fmin(fmax(shape.aspect, friction->aspect_min), friction->aspect_max);
+        contact_table_moments(friction->table, asp, v1, v2, aw, m);
+        break;
+    }
+    case SHIMMY_FRICTION_PADE:
+        contact_pade_moments(&shape, v1, v2, aw, m);
+        break;
+    case SHIMMY_FRICTION_ELLIPSOID:
+        contact_ellipsoid_moments(&shape, v1, v2, aw, m);
+        break;
+    case SHIMMY_FRICTION_EXACT:
+    default:
+        contact_moments_exact(&shape, v1, v2, aw, m);
+        break;
+    }
+    contact_load_from_moments(spot, m, out);
+    regularise(spot, v1, v2, omega, out);
+}
