@@ -19,6 +19,7 @@ static void usage(FILE *f)
           "  stability [CONFIG] [--speed A:B:N] [--map S.K=SPEC] [--out DIR]\n"
           "                      classical shimmy stability (non-holonomic tyre)\n"
           "  assess [CONFIG]     classical verdict and friction touchdown side by side\n"
+          "  keys                every configuration key and what it expects (Markdown)\n"
           "\n"
           "Exit status: 0 ok, 2 bad input or configuration, 1 any other failure.\n",
           f);
@@ -33,6 +34,10 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
         usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "keys")) {
+        shimmy_config_describe(stdout);
         return 0;
     }
     if (!strcmp(cmd, "--version")) {

@@ -226,7 +226,7 @@ static const cfg_key run_keys[] = {
     {"gamma_dot0", CFG_DOUBLE, OFF(run.gammadot0), -100, 100, 0, NULL,
      "initial rate of gamma, rad/s"},
     {"max_step", CFG_DOUBLE, OFF(run.max_step), 0, 1e3, 0, NULL,
-     "largest CVODE step, s (0: no limit)"},
+     "largest CVODE step, s; 0: no limit"},
 };
 
 static int run_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen *seen,
@@ -789,4 +789,22 @@ int shimmy_config_check(const shimmy_config *cfg_in, int need, shimmy_error *err
                                     f, (int)info, Jg, myg);
     }
     return SHIMMY_OK;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* The schema as documentation (docs/config.md is this output; a test keeps them equal).    */
+
+void shimmy_config_describe(FILE *out)
+{
+    for (int s = 0; s < NSECTIONS; s++) {
+        const cfg_section *sec = sections[s];
+        fprintf(out, "### [%s]\n\n| key | expects | required |\n|---|---|---|\n", sec->name);
+        for (int k = 0; k < sec->nkeys; k++) {
+            char expect[512];
+            cfg_key_expect(&sec->keys[k], expect, sizeof expect);
+            fprintf(out, "| `%s` | %s | %s |\n", sec->keys[k].name, expect,
+                    (sec->keys[k].flags & CFG_REQUIRED) ? "yes" : "no (see the rules above)");
+        }
+        fputc('\n', out);
+    }
 }

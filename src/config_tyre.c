@@ -1,4 +1,5 @@
 /* [tyre]: the classical elastic tyre of the non-holonomic shimmy models (MODEL.md 6). */
+#include <math.h>
 #include <stdbool.h>
 
 #include "config_internal.h"
@@ -6,6 +7,7 @@
 #define OFF(field) offsetof(shimmy_config, field)
 
 static const char *const tyre_models[] = {"schlippe", "keldysh", NULL};
+static const char *const lock_names[] = {"none", "x", "y", "xy", NULL};
 
 static const cfg_key tyre_keys[] = {
     {"model", CFG_ENUM, OFF(tyre.model), 0, 0, 0, tyre_models, "classical tyre model"},
@@ -19,6 +21,12 @@ static const cfg_key tyre_keys[] = {
      "contact half-length, m"},
     {"damping", CFG_DOUBLE, OFF(tyre.damping), 0, 1e12, CFG_REQUIRED, NULL,
      "tyre lateral damping, N s/m"},
+    {"tread_damping", CFG_DOUBLE, OFF(tyre.tread_damping), 0, 1e12, 0, NULL,
+     "tread-width torsional damping kappa, M_z = -kappa omega / V, N m^2 s/rad"},
+    {"twist_coefficient", CFG_DOUBLE, OFF(tyre.twist_coefficient), 0, 1e6, CFG_LO_OPEN, NULL,
+     "Keldysh's twist coefficient beta, 1/m (model = keldysh only)"},
+    {"locked", CFG_ENUM, OFF(tyre.locked), 0, 0, 0, lock_names,
+     "gear coordinates held rigid in the stability analysis"},
     {"speed_min", CFG_DOUBLE, OFF(tyre.speed_min), 0, 1e4, CFG_LO_OPEN, NULL,
      "lowest speed of the stability analysis, m/s"},
     {"speed_max", CFG_DOUBLE, OFF(tyre.speed_max), 0, 1e4, CFG_LO_OPEN, NULL,
@@ -31,9 +39,27 @@ static int tyre_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_see
                        shimmy_error *err)
 {
     shimmy_tyre *t = &cfg->tyre;
-    /* Documented defaults: von Schlippe, 1..100 m/s in 400 steps (docs/config.md). */
+    /* Documented defaults (docs/stability.md): von Schlippe, no tread damping, nothing locked,
+     * 1..100 m/s in 400 steps. */
     if (!seen->line[cfg_key_index(sec, "model")])
         t->model = SHIMMY_TYRE_SCHLIPPE;
+    if (!seen->line[cfg_key_index(sec, "tread_damping")])
+        t->tread_damping = 0;
+    if (!seen->line[cfg_key_index(sec, "locked")])
+        t->locked = SHIMMY_LOCK_NONE;
+    int twist_line = seen->line[cfg_key_index(sec, "twist_coefficient")];
+    if (t->model == SHIMMY_TYRE_KELDYSH && !twist_line)
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s:%d: [tyre] missing key 'twist_coefficient' (model = keldysh): "
+                                "expected a number > 0 (Keldysh's twist coefficient beta, 1/m)",
+                                seen->file, seen->section_line);
+    if (t->model != SHIMMY_TYRE_KELDYSH && twist_line)
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s:%d: [tyre] key 'twist_coefficient' is given but model is not "
+                                "'keldysh': expected no twist coefficient",
+                                seen->file, twist_line);
+    if (!twist_line)
+        t->twist_coefficient = NAN;
     if (!seen->line[cfg_key_index(sec, "speed_min")])
         t->speed_min = 1;
     if (!seen->line[cfg_key_index(sec, "speed_max")])

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Build in release mode and run every benchmark in bench/, one after the other.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/deps.sh
+cmake -S . -B build-release -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="-O3 -march=native -DNDEBUG" >/dev/null
+cmake --build build-release -j"$(nproc)" >/dev/null
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+for b in build-release/bench_*; do
+  [ -x "$b" ] || continue
+  echo; echo "== $(basename "$b")"
+  "$b"
+done
