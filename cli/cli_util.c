@@ -34,6 +34,12 @@ int cli_load_config(const char *path, int need, const char *const *sets, int nse
                     shimmy_config *cfg, shimmy_error *err)
 {
     int rc = path ? shimmy_config_load(path, need, cfg, err) : shimmy_config_rg1(cfg, err);
+    /* A configuration that cannot be read is bad input of the command: exit status 2. */
+    if (rc == SHIMMY_EIO) {
+        if (err)
+            err->status = SHIMMY_ECONFIG;
+        rc = SHIMMY_ECONFIG;
+    }
     for (int i = 0; rc == SHIMMY_OK && i < nsets; i++)
         rc = shimmy_config_set(cfg, sets[i], err);
     return rc;

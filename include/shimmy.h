@@ -178,14 +178,27 @@ typedef enum {
     SHIMMY_TYRE_KELDYSH = 1   /* Keldysh: lateral deflection and twist */
 } shimmy_tyre_model;
 
-/* [tyre]: the classical elastic tyre of the non-holonomic models (MODEL.md section 6). */
+/* Gear coordinates held rigid in the linear stability analysis (Somieski's caster: xy). */
+typedef enum {
+    SHIMMY_LOCK_NONE = 0,
+    SHIMMY_LOCK_X = 1,
+    SHIMMY_LOCK_Y = 2,
+    SHIMMY_LOCK_XY = 3 /* bit set: 1 locks x, 2 locks y */
+} shimmy_lock;
+
+/* [tyre]: the classical elastic tyre of the non-holonomic models (MODEL.md section 6).
+ * Signs (docs/stability.md): F_y = C_F lambda / sigma (+ damping lambda_dot) on the wheel,
+ * M_z = -C_M lambda / sigma (schlippe) or C_M phi (keldysh), C_M > 0 aligning. */
 typedef struct {
     shimmy_tyre_model model;
-    double cornering_stiffness;  /* N/rad */
-    double relaxation_length;    /* m */
-    double aligning_stiffness;   /* N m/rad */
-    double half_length;          /* contact half-length, m */
-    double damping;              /* tyre lateral damping, N s/m */
+    double cornering_stiffness;  /* C_F, N/rad */
+    double relaxation_length;    /* sigma, m */
+    double aligning_stiffness;   /* C_M, N m/rad, > 0 turns the wheel into its velocity */
+    double half_length;          /* contact half-length a, m: schlippe's leading edge */
+    double damping;              /* tyre lateral damping, N s/m: F_y += damping * lambda_dot */
+    double tread_damping;        /* kappa, N m^2 s/rad: M_z += -kappa omega / V (tread width) */
+    double twist_coefficient;    /* Keldysh's beta, 1/m (NaN: not given; keldysh only) */
+    shimmy_lock locked;          /* gear coordinates held rigid in the analysis */
     double speed_min, speed_max; /* speed range of the stability analysis, m/s */
     int speed_count;             /* points in that range */
 } shimmy_tyre;
@@ -224,6 +237,9 @@ const char *shimmy_config_rg1_text(void);
 /* Override one key, "section.key=value" or (section.key, value), with the file's validation. */
 int shimmy_config_set(shimmy_config *cfg, const char *assignment, shimmy_error *err);
 
+/* Write the schema (every section and key, what it expects, defaults) as Markdown tables. */
+void shimmy_config_describe(FILE *out);
+
 /* Check cross-key consistency (mass matrix positive definite, tables, ranges) after overrides. */
 int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err);
 
@@ -244,13 +260,16 @@ void shimmy_spot_at(const shimmy_contact_config *contact, double t, shimmy_spot 
 
 /* Scalar results of one touchdown: what summary.json holds. NaN where undefined. */
 typedef struct {
-    double spinup_time;                 /* first time slip w reaches 0, s (NaN: not within t_end) */
+    double spinup_time;                 /* first time slip w falls to max(delta, 1e-3 V), s
+                                           (docs/model.md; NaN: not within t_end) */
     double max_abs_nx_g, t_max_nx, max_abs_nx_after_spinup_g;
     double max_abs_ny_g, t_max_ny, max_abs_ny_after_spinup_g;
     double max_abs_x, max_abs_y, max_abs_gamma;
     double beat_period_y;               /* slow envelope period of y, s (NaN: none) */
     double energy_error;                /* max |energy balance residual| / energy scale */
     long rhs_evaluations, steps;
+    long jacobian_evaluations;          /* Jacobians built (analytic or by CVODE) */
+    long friction_evaluations;          /* calls of shimmy_friction_eval, all purposes */
     double wall_seconds;
 } shimmy_summary;
 
@@ -281,14 +300,160 @@ typedef int (*shimmy_progress_fn)(void *user, double t, double t_end);
 
 /* Options of one run that are not part of the model. */
 typedef struct {
-    shimmy_timeseries *series;   /* where to store rows (NULL: summary only, faster) */
+    shimmy_timeseries *series;   /* rows of the run, replacing any it held (NULL: summary only) */
     shimmy_progress_fn progress; /* NULL: none */
     void *progress_user;
 } shimmy_sim_options;
 
-/* Run one touchdown of cfg; fills summary (and options->series). */
+/* Prepare the friction law a run of cfg needs (cfg's method, the aspects its loads reach);
+ * free with shimmy_friction_delete. Share it among runs of the same spot shape. */
+int shimmy_simulate_friction(const shimmy_config *cfg, shimmy_friction **out, shimmy_error *err);
+
+/* Run one touchdown of cfg; fills summary (and options->series). Thread-safe. options may
+ * be NULL (summary only). */
 int shimmy_simulate(const shimmy_config *cfg, const shimmy_sim_options *options,
                     shimmy_summary *summary, shimmy_error *err);
+
+/* Same with a law from shimmy_simulate_friction made for cfg's method, pressure and aspects
+ * (sweeps: prepare the table once, share it among runs and threads). */
+int shimmy_simulate_prepared(const shimmy_config *cfg, const shimmy_friction *friction,
+                             const shimmy_sim_options *options, shimmy_summary *summary,
+                             shimmy_error *err);
+
+/* ============================================================================================
+ * Parameter sweeps: products of overrides, run in parallel, journalled, resumable
+ * ========================================================================================== */
+
+/* A sweep: a base configuration and varied keys; case i is the i-th element of the product of
+ * the value lists, the last varied key fastest. Read-only once built (cases run in parallel). */
+typedef struct shimmy_sweep shimmy_sweep;
+
+#define SHIMMY_SWEEP_AXES_MAX 8
+
+/* Start a sweep over base; identity (e.g. the bytes of the base file) tells journals apart. */
+int shimmy_sweep_create(const shimmy_config *base, const char *identity, shimmy_sweep **out,
+                        shimmy_error *err);
+
+/* Free a sweep (NULL is allowed). */
+void shimmy_sweep_free(shimmy_sweep *sweep);
+
+/* Add a varied key: "section.key=start:stop:count" (evenly spaced, ends included) or
+ * "section.key=v1,v2,...". Every value is checked on the base configuration. */
+int shimmy_sweep_vary(shimmy_sweep *sweep, const char *spec, shimmy_error *err);
+
+/* Number of cases (product of the value counts; 1 with no varied key). */
+size_t shimmy_sweep_case_count(const shimmy_sweep *sweep);
+
+/* Number of varied keys, the name ("section.key") of one, and its value in case `index`. */
+int shimmy_sweep_axis_count(const shimmy_sweep *sweep);
+const char *shimmy_sweep_axis_name(const shimmy_sweep *sweep, int axis);
+const char *shimmy_sweep_case_value(const shimmy_sweep *sweep, size_t index, int axis);
+
+/* The configuration of case `index`: the base with that case's overrides, checked. */
+int shimmy_sweep_case_config(const shimmy_sweep *sweep, size_t index, shimmy_config *cfg,
+                             shimmy_error *err);
+
+/* Runs one case; shimmy_simulate_prepared by default. friction: a law prepared for cfg's spot
+ * shape, shared among cases (NULL: none). Tests inject failing, slow or fake cases here. */
+typedef int (*shimmy_sweep_case_fn)(void *user, size_t index, const shimmy_config *cfg,
+                                    const shimmy_friction *friction,
+                                    const shimmy_sim_options *options, shimmy_summary *summary,
+                                    shimmy_error *err);
+
+/* Called after each journalled case (from a worker thread, serialised). */
+typedef void (*shimmy_sweep_progress_fn)(void *user, size_t done, size_t total,
+                                         size_t done_at_start);
+
+typedef struct {
+    int jobs;                          /* OpenMP threads; <= 0: all cores */
+    int resume;                        /* continue the journals in dir (else dir must hold none) */
+    int plots;                         /* gnuplot PNGs beside sweep.csv */
+    int mpi;                           /* share cases among MPI ranks (MPI initialised by caller) */
+    shimmy_sweep_case_fn run_case;     /* NULL: shimmy_simulate_prepared */
+    void *run_case_user;
+    shimmy_sweep_progress_fn progress; /* NULL: none */
+    void *progress_user;
+    int (*should_stop)(void *user);    /* non-zero: start no new case, return SHIMMY_EINTERRUPTED */
+    void *stop_user;
+} shimmy_sweep_options;
+
+/* What a sweep did. */
+typedef struct {
+    size_t cases;             /* all cases of the sweep */
+    size_t journalled_before; /* found in the journals at start (resume) */
+    size_t run;               /* run and journalled now (this rank) */
+    size_t failed;            /* cases of sweep.csv whose status is not ok */
+    size_t dropped_lines;     /* torn or corrupt journal lines ignored */
+} shimmy_sweep_report;
+
+/* Run the cases not yet journalled in dir, journal each as it ends (fsync), then write
+ * dir/sweep.csv in case order from the journals, and plots for 1 or 2 varied keys. */
+int shimmy_sweep_run(const shimmy_sweep *sweep, const char *dir, const shimmy_sweep_options *options,
+                     shimmy_sweep_report *report, shimmy_error *err);
+
+/* ============================================================================================
+ * Classical shimmy stability (MODEL.md section 6; docs/stability.md)
+ *
+ * The gear of section 3 linearised about steady rolling at speed V (beta_dot = V/R, wheel
+ * rolling without longitudinal slip), with the classical tyre of [tyre] instead of friction.
+ * State z = (q, q_dot, tyre) with q the unlocked ones of (x, y, gamma); z_dot = A(V) z.
+ * ========================================================================================== */
+
+enum { SHIMMY_STAB_MAX = 8 }; /* states of the linear model at most */
+
+/* Dominant coordinate of a mode (share of its energy). */
+typedef enum {
+    SHIMMY_MODE_X = 0,
+    SHIMMY_MODE_Y = 1,
+    SHIMMY_MODE_GAMMA = 2,
+    SHIMMY_MODE_TYRE = 3
+} shimmy_mode;
+
+/* "x", "y", "gamma", "tyre"; NULL for an unknown code. */
+const char *shimmy_mode_name(int mode);
+
+/* One eigenvalue of A(V). */
+typedef struct {
+    double re, im;        /* 1/s */
+    double frequency_hz;  /* |im| / (2 pi) */
+    double damping_ratio; /* -re / |lambda| (1 for a real decaying root) */
+    int mode;             /* shimmy_mode */
+} shimmy_eigen;
+
+/* A crossing of the imaginary axis by a branch of eigenvalues (a conjugate pair counts once). */
+typedef struct {
+    double speed;        /* m/s, located to 1e-6 */
+    double frequency_hz; /* of the crossing eigenvalue at that speed (0: a real root) */
+    int destabilising;   /* 1: the real part turns positive as speed rises; 0: negative */
+    int mode;            /* shimmy_mode of the branch at the crossing */
+} shimmy_critical;
+
+/* Result over a speed range. Branches are tracked: eigen[i * nstates + j] follows branch j. */
+typedef struct {
+    int nspeeds, nstates;
+    double *speeds;           /* nspeeds */
+    shimmy_eigen *eigen;      /* nspeeds * nstates */
+    double max_real_part;     /* largest real part over the grid and the refined maxima, 1/s */
+    double speed_of_max;      /* where it is, m/s */
+    int stable;               /* 1 when no real part is positive anywhere in the range */
+    int ncritical;
+    shimmy_critical *critical; /* ncritical, by speed */
+} shimmy_stability;
+
+/* Check the [tyre] and [gear] parts that the analysis uses (also after --set overrides). */
+int shimmy_stability_check(const shimmy_config *cfg, shimmy_error *err);
+
+/* Eigenvalues of A(V) at one speed, sorted by decreasing real part; *n gets the count. */
+int shimmy_stability_eigen(const shimmy_config *cfg, double V, shimmy_eigen out[SHIMMY_STAB_MAX],
+                           int *n, shimmy_error *err);
+
+/* Analyse speeds V_i = linspace(speed_min, speed_max, count) and every crossing between them.
+ * Fills *res (free with shimmy_stability_free). */
+int shimmy_stability_analyse(const shimmy_config *cfg, double speed_min, double speed_max,
+                             int count, shimmy_stability *res, shimmy_error *err);
+
+/* Free what an analysis allocated (the struct itself is the caller's). */
+void shimmy_stability_free(shimmy_stability *res);
 
 /* ============================================================================================
  * Output: CSV, JSON, plots. Every file is written to a temporary name and renamed.
@@ -300,6 +465,12 @@ int shimmy_write_timeseries_csv(const char *path, const shimmy_timeseries *ts, s
 /* Write a summary as JSON (cJSON), null for NaN. */
 int shimmy_write_summary_json(const char *path, const shimmy_summary *summary,
                               const shimmy_config *cfg, shimmy_error *err);
+
+/* Plots of a touchdown written by shimmy_write_timeseries_csv to csv_path: dir/touchdown.png
+ * (x, y, gamma, slip w against t: the paper's fig. 2) and dir/accelerations.png (n_x, n_y in
+ * g: fig. 3), spin-up end marked when spinup_time is not NaN. Needs gnuplot. */
+int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double spinup_time,
+                                 shimmy_error *err);
 
 /* Open `path`.tmp for writing; pair with shimmy_file_commit or shimmy_file_abort. */
 FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err);

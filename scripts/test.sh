@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 dir=build; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
 if [ "${1:-}" = "--sanitize" ]; then
-  dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=Debug -DSHIMMY_SANITIZE=ON)
+  dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHIMMY_SANITIZE=ON)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null

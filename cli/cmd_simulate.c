@@ -1,0 +1,143 @@
+/* shimmy simulate [CONFIG] [--set SECTION.KEY=VALUE]... [--out DIR] [--no-plot]
+ * One touchdown: timeseries.csv, summary.json and the two figures into DIR (default ./out). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "commands.h"
+
+static void usage(FILE *f)
+{
+    fputs("usage: shimmy simulate [CONFIG] [--set SECTION.KEY=VALUE]... [--out DIR] [--no-plot]\n"
+          "\n"
+          "Simulates one touchdown (RG-1 when no CONFIG is given) and writes into DIR\n"
+          "(default ./out): timeseries.csv, summary.json, touchdown.png, accelerations.png.\n",
+          f);
+}
+
+static int on_progress(void *user, double t, double t_end)
+{
+    char detail[64];
+    snprintf(detail, sizeof detail, "t = %.3f of %.3f s", t, t_end);
+    cli_progress_update(user, t / t_end, detail);
+    return 0;
+}
+
+static void print_value(const char *name, double v, const char *unit)
+{
+    if (isfinite(v))
+        printf("  %-28s %.6g %s\n", name, v, unit);
+    else
+        printf("  %-28s none\n", name);
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+    const char *cmd = "simulate", *config = NULL, *out = "out";
+    int plot = 1, nsets = 0;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    if (!sets) {
+        fprintf(stderr, "shimmy simulate: out of memory\n");
+        return 1;
+    }
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            free(sets);
+            return 0;
+        } else if (!strcmp(a, "--set") || !strcmp(a, "--out")) {
+            if (i + 1 >= argc) {
+                free(sets);
+                return cli_usage_error(cmd, "%s needs a value", a);
+            }
+            if (!strcmp(a, "--set"))
+                sets[nsets++] = argv[++i];
+            else
+                out = argv[++i];
+        } else if (!strncmp(a, "--set=", 6)) {
+            sets[nsets++] = a + 6;
+        } else if (!strncmp(a, "--out=", 6)) {
+            out = a + 6;
+        } else if (!strcmp(a, "--no-plot")) {
+            plot = 0;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            free(sets);
+            return cli_usage_error(cmd, "unknown option '%s'", a);
+        } else if (config) {
+            free(sets);
+            return cli_usage_error(cmd, "one CONFIG only (got '%s' and '%s')", config, a);
+        } else {
+            config = a;
+        }
+    }
+    if (!*out) {
+        free(sets);
+        return cli_usage_error(cmd, "--out needs a directory");
+    }
+
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    int need = SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN;
+    int status = cli_load_config(config, need, sets, nsets, &cfg, &err);
+    free(sets);
+    if (!status)
+        status = shimmy_config_check(&cfg, need, &err);
+    if (status)
+        return cli_fail(cmd, &err);
+    status = shimmy_mkdir_p(out, &err);
+    if (status)
+        return cli_fail(cmd, &err);
+
+    shimmy_timeseries ts = {0};
+    cli_progress progress;
+    cli_progress_begin(&progress, "simulate");
+    shimmy_sim_options opt = {0};
+    opt.series = &ts;
+    opt.progress = on_progress;
+    opt.progress_user = &progress;
+    shimmy_summary sum;
+    status = shimmy_simulate(&cfg, &opt, &sum, &err);
+    cli_progress_end(&progress);
+    if (status) {
+        shimmy_timeseries_free(&ts);
+        return cli_fail(cmd, &err);
+    }
+
+    size_t len = strlen(out) + 32;
+    char *csv = malloc(len), *json = malloc(len);
+    if (!csv || !json) {
+        free(csv);
+        free(json);
+        shimmy_timeseries_free(&ts);
+        fprintf(stderr, "shimmy simulate: out of memory\n");
+        return 1;
+    }
+    snprintf(csv, len, "%s/timeseries.csv", out);
+    snprintf(json, len, "%s/summary.json", out);
+    status = shimmy_write_timeseries_csv(csv, &ts, &err);
+    shimmy_timeseries_free(&ts);
+    if (!status)
+        status = shimmy_write_summary_json(json, &sum, &cfg, &err);
+    if (!status && plot)
+        status = shimmy_write_touchdown_plots(out, csv, sum.spinup_time, &err);
+    free(csv);
+    free(json);
+    if (status)
+        return cli_fail(cmd, &err);
+
+    printf("touchdown of %s (%s friction), written to %s/\n", config ? config : "RG-1",
+           shimmy_friction_method_name(cfg.contact.method), out);
+    print_value("spin-up time", sum.spinup_time, "s");
+    print_value("max |n_x|", sum.max_abs_nx_g, "g");
+    print_value("max |n_x| after spin-up", sum.max_abs_nx_after_spinup_g, "g");
+    print_value("max |n_y|", sum.max_abs_ny_g, "g");
+    print_value("max |n_y| after spin-up", sum.max_abs_ny_after_spinup_g, "g");
+    print_value("max |y|", sum.max_abs_y, "m");
+    print_value("beat period of y", sum.beat_period_y, "s");
+    printf("  %-28s %ld steps, %ld rhs evaluations, %.3f s\n", "solver", sum.steps,
+           sum.rhs_evaluations, sum.wall_seconds);
+    return 0;
+}

@@ -1,0 +1,266 @@
+/* shimmy sweep CONFIG --vary S.K=SPEC... --out DIR [--jobs N] [--resume] [--no-plot]:
+ * parameter studies over touchdowns; see src/sweep.c for the journal and resume. */
+#include <errno.h>
+#include <omp.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef SHIMMY_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "cli_util.h"
+#include "commands.h"
+
+static volatile sig_atomic_t sweep_signal;
+
+static void on_signal(int sig) { sweep_signal = sig; }
+
+static int sweep_should_stop(void *user) { return sweep_signal != 0; }
+
+typedef struct {
+    cli_progress bar;
+    double t0;
+} sweep_progress;
+
+static void sweep_report_progress(void *user, size_t done, size_t total, size_t done_at_start)
+{
+    sweep_progress *p = user;
+    double dt = cli_now() - p->t0;
+    double rate = dt > 0 ? (double)(done - done_at_start) / dt : 0;
+    char detail[160];
+    snprintf(detail, sizeof detail, "%zu/%zu cases, %.3g cases/s", done, total, rate);
+    /* the fraction of this run (not of the sweep), so that the time left holds on --resume */
+    size_t todo = total - done_at_start;
+    cli_progress_update(&p->bar, todo ? (double)(done - done_at_start) / (double)todo : 1,
+                        detail);
+}
+
+static void usage(FILE *f)
+{
+    fputs("usage: shimmy sweep CONFIG --vary SECTION.KEY=SPEC [--vary ...] --out DIR\n"
+          "                    [--jobs N] [--resume] [--set SECTION.KEY=VALUE]... [--no-plot]\n"
+          "\n"
+          "  SPEC            start:stop:count (evenly spaced, ends included) or v1,v2,...;\n"
+          "                  several --vary make the full product, the last varying fastest\n"
+          "  --out DIR       DIR/sweep.csv (one row per case, in case order), DIR/journal*.csv,\n"
+          "                  DIR/sweep.png (1 varied key) or DIR/sweep_map.png (2 keys)\n"
+          "  --jobs N        cases in parallel (OpenMP); default: all cores\n"
+          "  --resume        continue a sweep killed or interrupted in DIR\n"
+          "  --set S.K=V     override of CONFIG before the sweep (part of its identity)\n"
+          "  --no-plot       no gnuplot PNGs\n"
+          "\n"
+          "Results are the same to the bit for any N, any number of MPI ranks, and any\n"
+          "interruption followed by --resume.\n",
+          f);
+}
+
+/* The bytes of CONFIG and the --set list: the identity a journal is checked against. */
+static char *identity_text(const char *path, const char *const *sets, int nsets)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 4096, n = 0;
+    char *t = malloc(cap);
+    size_t got;
+    while (t && (got = fread(t + n, 1, cap - n - 1, f)) > 0) {
+        n += got;
+        if (cap - n < 2) {
+            char *u = realloc(t, 2 * cap);
+            if (!u) {
+                free(t);
+                t = NULL;
+                break;
+            }
+            t = u;
+            cap *= 2;
+        }
+    }
+    fclose(f);
+    for (int i = 0; t && i < nsets; i++) {
+        size_t m = strlen(sets[i]);
+        char *u = realloc(t, n + m + 8);
+        if (!u) {
+            free(t);
+            return NULL;
+        }
+        t = u;
+        memcpy(t + n, "\n--set ", 7);
+        memcpy(t + n + 7, sets[i], m);
+        n += m + 7;
+    }
+    if (t)
+        t[n] = '\0';
+    return t;
+}
+
+/* Launched by mpirun (Open MPI, MPICH, PMIx)? Then share the cases among the ranks. */
+static int launched_by_mpi(void)
+{
+    return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
+}
+
+static int sweep_main(int argc, char **argv, int rank, int use_mpi)
+{
+    const char *cmd = "sweep";
+    const char *config = NULL, *out = NULL;
+    int jobs = 0, resume = 0, plots = 1;
+    const char **vary = calloc((size_t)argc + 1, sizeof *vary);
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nvary = 0, nsets = 0, status = 0;
+    shimmy_sweep *sweep = NULL;
+    char *identity = NULL;
+    if (!vary || !sets) {
+        fprintf(stderr, "shimmy sweep: out of memory\n");
+        status = 1;
+        goto done;
+    }
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            if (rank == 0)
+                usage(stdout);
+            goto done;
+        }
+        int takes = !strcmp(a, "--vary") || !strcmp(a, "--out") || !strcmp(a, "--jobs") ||
+                    !strcmp(a, "--set");
+        if (takes && i + 1 >= argc) {
+            status = cli_usage_error(cmd, "%s needs a value", a);
+            goto done;
+        }
+        if (!strcmp(a, "--vary")) {
+            vary[nvary++] = argv[++i];
+        } else if (!strcmp(a, "--set")) {
+            sets[nsets++] = argv[++i];
+        } else if (!strcmp(a, "--out")) {
+            out = argv[++i];
+        } else if (!strcmp(a, "--jobs")) {
+            char *end;
+            errno = 0;
+            long j = strtol(argv[++i], &end, 10);
+            if (end == argv[i] || *end || errno || j < 1 || j > 4096) {
+                status = cli_usage_error(cmd, "--jobs '%s': expected an integer in 1..4096",
+                                         argv[i]);
+                goto done;
+            }
+            jobs = (int)j;
+        } else if (!strcmp(a, "--resume")) {
+            resume = 1;
+        } else if (!strcmp(a, "--no-plot")) {
+            plots = 0;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            status = cli_usage_error(cmd, "unknown option '%s'", a);
+            goto done;
+        } else if (!config) {
+            config = a;
+        } else {
+            status = cli_usage_error(cmd, "one CONFIG expected, got '%s' and '%s'", config, a);
+            goto done;
+        }
+    }
+    if (!config) {
+        status = cli_usage_error(cmd, "CONFIG missing (for example examples/rg1.ini)");
+        goto done;
+    }
+    if (!out) {
+        status = cli_usage_error(cmd, "--out DIR missing");
+        goto done;
+    }
+    if (nvary == 0) {
+        status = cli_usage_error(cmd, "no --vary SECTION.KEY=SPEC given");
+        goto done;
+    }
+
+    shimmy_error err = {0};
+    shimmy_config base;
+    int rc = cli_load_config(config, SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN,
+                             sets, nsets, &base, &err);
+    if (rc == SHIMMY_OK && !(identity = identity_text(config, sets, nsets)))
+        rc = shimmy_error_set(&err, SHIMMY_EIO, "%s: cannot read: %s", config, strerror(errno));
+    if (rc == SHIMMY_OK)
+        rc = shimmy_sweep_create(&base, identity, &sweep, &err);
+    for (int i = 0; rc == SHIMMY_OK && i < nvary; i++)
+        rc = shimmy_sweep_vary(sweep, vary[i], &err);
+    if (rc != SHIMMY_OK) {
+        status = rank == 0 ? cli_fail(cmd, &err) : cli_exit_status(err.status);
+        goto done;
+    }
+
+    /* SIGINT/SIGTERM: running cases stop, finished ones are journalled; a second one kills. */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    sweep_progress prog;
+    cli_progress_begin(&prog.bar, "sweep");
+    prog.bar.tty = prog.bar.tty && rank == 0;
+    prog.t0 = cli_now();
+    shimmy_sweep_options opt = {
+        .jobs = jobs > 0 ? jobs : omp_get_num_procs(),
+        .resume = resume,
+        .plots = plots,
+        .mpi = use_mpi,
+        .progress = sweep_report_progress,
+        .progress_user = &prog,
+        .should_stop = sweep_should_stop,
+    };
+    shimmy_sweep_report rep;
+    rc = shimmy_sweep_run(sweep, out, &opt, &rep, &err);
+    cli_progress_end(&prog.bar);
+    if (rank == 0 && rep.dropped_lines > 0)
+        fprintf(stderr, "shimmy sweep: %zu torn or corrupt journal line(s) ignored; those cases "
+                        "were run again\n",
+                rep.dropped_lines);
+    if (rc != SHIMMY_OK) {
+        status = rank == 0 ? cli_fail(cmd, &err) : cli_exit_status(err.status);
+        goto done;
+    }
+    if (rank == 0) {
+        printf("sweep: %zu cases (%zu from the journal, %zu run%s), %zu failed; %s/sweep.csv\n",
+               rep.cases, rep.journalled_before, rep.run, use_mpi ? " on rank 0" : "",
+               rep.failed, out);
+    }
+done:
+    shimmy_sweep_free(sweep);
+    free(identity);
+    free(vary);
+    free(sets);
+    return status;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    int use_mpi = 0, rank = 0;
+#ifdef SHIMMY_HAVE_MPI
+    if (launched_by_mpi()) {
+        int provided;
+        if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
+            fprintf(stderr, "shimmy sweep: MPI_Init_thread failed\n");
+            return 1;
+        }
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        use_mpi = 1;
+    }
+#else
+    const char *size = getenv("OMPI_COMM_WORLD_SIZE") ? getenv("OMPI_COMM_WORLD_SIZE")
+                                                       : getenv("PMI_SIZE");
+    if (launched_by_mpi() && size && atoi(size) > 1) {
+        fprintf(stderr, "shimmy sweep: started by mpirun, but built without MPI (configure with "
+                        "-DSHIMMY_MPI=ON); every rank would run the whole sweep\n");
+        return 2;
+    }
+#endif
+    int status = sweep_main(argc, argv, rank, use_mpi);
+#ifdef SHIMMY_HAVE_MPI
+    if (use_mpi)
+        MPI_Finalize();
+#endif
+    return status;
+}

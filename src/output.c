@@ -1,0 +1,181 @@
+/* Touchdown outputs: the time series as CSV, the summary as JSON (cJSON), and the plots of
+ * the paper's figs. 2 and 3 (gnuplot). Every file goes to a temporary name, then is renamed. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "shimmy.h"
+
+static const char *const column_names[SHIMMY_NCOL] = {
+    "t",         "x",          "y",         "gamma",     "beta_dot",
+    "w",         "n_x",        "n_y",       "F_x",       "F_y",
+    "M_z",       "N",          "M_y",       "x_dot",     "y_dot",
+    "gamma_dot", "kinetic",    "potential", "work_aircraft",
+    "friction_dissipation",    "damping_dissipation",    "energy_residual"};
+
+const char *shimmy_column_name(int column)
+{
+    if (column < 0 || column >= SHIMMY_NCOL)
+        return NULL;
+    return column_names[column];
+}
+
+void shimmy_timeseries_free(shimmy_timeseries *ts)
+{
+    if (!ts)
+        return;
+    free(ts->data);
+    ts->data = NULL;
+    ts->rows = ts->capacity = 0;
+}
+
+int shimmy_write_timeseries_csv(const char *path, const shimmy_timeseries *ts, shimmy_error *err)
+{
+    char tmp[4096];
+    FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
+    if (!f)
+        return err ? err->status : SHIMMY_EIO;
+    for (int c = 0; c < SHIMMY_NCOL; c++)
+        fprintf(f, "%s%s", c ? "," : "", column_names[c]);
+    fputc('\n', f);
+    for (size_t r = 0; r < ts->rows; r++) {
+        const double *row = ts->data + r * SHIMMY_NCOL;
+        for (int c = 0; c < SHIMMY_NCOL; c++) {
+            if (c)
+                fputc(',', f);
+            shimmy_fprint_double(f, row[c]);
+        }
+        fputc('\n', f);
+    }
+    return shimmy_file_commit(f, tmp, path, err);
+}
+
+static void add_number(cJSON *o, const char *key, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, key, v);
+    else
+        cJSON_AddNullToObject(o, key);
+}
+
+int shimmy_write_summary_json(const char *path, const shimmy_summary *s, const shimmy_config *cfg,
+                              shimmy_error *err)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (!o)
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
+    add_number(o, "spinup_time", s->spinup_time);
+    add_number(o, "max_abs_nx_g", s->max_abs_nx_g);
+    add_number(o, "t_max_nx", s->t_max_nx);
+    add_number(o, "max_abs_nx_after_spinup_g", s->max_abs_nx_after_spinup_g);
+    add_number(o, "max_abs_ny_g", s->max_abs_ny_g);
+    add_number(o, "t_max_ny", s->t_max_ny);
+    add_number(o, "max_abs_ny_after_spinup_g", s->max_abs_ny_after_spinup_g);
+    add_number(o, "max_abs_x", s->max_abs_x);
+    add_number(o, "max_abs_y", s->max_abs_y);
+    add_number(o, "max_abs_gamma", s->max_abs_gamma);
+    add_number(o, "beat_period_y", s->beat_period_y);
+    add_number(o, "energy_error", s->energy_error);
+    cJSON_AddNumberToObject(o, "rhs_evaluations", (double)s->rhs_evaluations);
+    cJSON_AddNumberToObject(o, "steps", (double)s->steps);
+    cJSON_AddNumberToObject(o, "jacobian_evaluations", (double)s->jacobian_evaluations);
+    cJSON_AddNumberToObject(o, "friction_evaluations", (double)s->friction_evaluations);
+    add_number(o, "wall_seconds", s->wall_seconds);
+    if (cfg) {
+        cJSON *run = cJSON_AddObjectToObject(o, "run");
+        if (run) {
+            const char *m = shimmy_friction_method_name(cfg->contact.method);
+            cJSON_AddStringToObject(run, "config", cfg->source);
+            cJSON_AddStringToObject(run, "method", m ? m : "?");
+            add_number(run, "speed", cfg->run.V);
+            add_number(run, "t_end", cfg->run.t_end);
+            add_number(run, "rtol", cfg->run.rtol);
+            add_number(run, "atol", cfg->run.atol);
+            add_number(run, "regularisation", cfg->contact.spot.delta);
+        }
+    }
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    if (!text)
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory printing JSON");
+    char tmp[4096];
+    FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
+    if (!f) {
+        free(text);
+        return err ? err->status : SHIMMY_EIO;
+    }
+    fputs(text, f);
+    fputc('\n', f);
+    free(text);
+    return shimmy_file_commit(f, tmp, path, err);
+}
+
+/* gnuplot writes each figure to a temporary name; renamed only when gnuplot succeeded. */
+int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double spinup_time,
+                                 shimmy_error *err)
+{
+    char png1[4096], png2[4096], tmp1[4200], tmp2[4200];
+    if (strchr(dir, '\'') || strchr(csv_path, '\''))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: paths with a quote are not supported");
+    snprintf(png1, sizeof png1, "%s/touchdown.png", dir);
+    snprintf(png2, sizeof png2, "%s/accelerations.png", dir);
+    snprintf(tmp1, sizeof tmp1, "%s.%ld.tmp", png1, (long)getpid());
+    snprintf(tmp2, sizeof tmp2, "%s.%ld.tmp", png2, (long)getpid());
+    char mark[256] = "";
+    if (isfinite(spinup_time))
+        snprintf(mark, sizeof mark,
+                 "set arrow 1 from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lc rgb 'gray40'\n",
+                 spinup_time, spinup_time);
+    size_t cap = 8192 + 3 * strlen(csv_path) + strlen(tmp1) + strlen(tmp2);
+    char *script = malloc(cap);
+    if (!script)
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
+    snprintf(script, cap,
+             "set datafile separator ','\n"
+             "set key autotitle columnhead\n"
+             "set terminal pngcairo size 1000,1000 font ',10'\n"
+             "set output '%s'\n"
+             "%s"
+             "set multiplot layout 4,1 title 'Touchdown: translations, torsion and slip (cf. paper fig. 2)'\n"
+             "set grid\n"
+             "unset key\n"
+             "set ylabel 'x, mm'\n"
+             "plot '%s' using 1:($2*1000) with lines lw 1.2 lc rgb '#1f77b4'\n"
+             "set ylabel 'y, mm'\n"
+             "plot '%s' using 1:($3*1000) with lines lw 1.2 lc rgb '#d62728'\n"
+             "set ylabel 'gamma, deg'\n"
+             "plot '%s' using 1:($4*180/pi) with lines lw 1.2 lc rgb '#2ca02c'\n"
+             "set ylabel 'slip w, m/s'\n"
+             "set xlabel 't, s'\n"
+             "plot '%s' using 1:6 with lines lw 1.2 lc rgb '#9467bd'\n"
+             "unset multiplot\n"
+             "set terminal pngcairo size 1000,600 font ',10'\n"
+             "set output '%s'\n"
+             "set multiplot layout 2,1 title 'Touchdown: wheel accelerations (cf. paper fig. 3)'\n"
+             "set xlabel ''\n"
+             "set ylabel 'n_x, g'\n"
+             "plot '%s' using 1:7 with lines lw 1.2 lc rgb '#1f77b4'\n"
+             "set ylabel 'n_y, g'\n"
+             "set xlabel 't, s'\n"
+             "plot '%s' using 1:8 with lines lw 1.2 lc rgb '#d62728'\n"
+             "unset multiplot\n"
+             "set output\n",
+             tmp1, mark, csv_path, csv_path, csv_path, csv_path, tmp2, csv_path, csv_path);
+    int status = shimmy_gnuplot(script, err);
+    free(script);
+    if (status) {
+        remove(tmp1);
+        remove(tmp2);
+        return status;
+    }
+    if (rename(tmp1, png1) != 0 || rename(tmp2, png2) != 0) {
+        remove(tmp1);
+        remove(tmp2);
+        return shimmy_error_set(err, SHIMMY_EIO, "plots: cannot rename into %s", dir);
+    }
+    return SHIMMY_OK;
+}

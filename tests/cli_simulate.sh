@@ -1,0 +1,82 @@
+#!/bin/bash
+# shimmy simulate from the command line: files, columns, keys, exit codes, messages.
+# usage: bash cli_simulate.sh PATH_TO_shimmy SOURCE_DIR
+set -u
+BIN=$1
+SRC=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fails=0
+passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+
+# RG-1 without a file: every output, the header and the summary keys
+"$BIN" simulate --out "$TMP/rg1" >"$TMP/out.txt" 2>"$TMP/err.txt"
+check '[ $? -eq 0 ]' "simulate RG-1 exit status: $(cat "$TMP/err.txt")"
+for f in timeseries.csv summary.json touchdown.png accelerations.png; do
+    check '[ -s "$TMP/rg1/$f" ]' "missing $f"
+done
+check '[ -z "$(ls "$TMP/rg1" | grep tmp)" ]' "temporary files left behind"
+for f in touchdown.png accelerations.png; do
+    check '[ "$(head -c 4 "$TMP/rg1/$f" | od -An -tx1 | tr -d " ")" = "89504e47" ]' "$f is not a PNG"
+done
+header=$(head -1 "$TMP/rg1/timeseries.csv")
+for c in t x y gamma beta_dot w n_x n_y F_x F_y M_z N kinetic potential work_aircraft \
+    friction_dissipation damping_dissipation; do
+    check 'echo ",$header," | grep -q ",$c,"' "column $c missing from: $header"
+done
+python3 - "$TMP/rg1/summary.json" "$TMP/rg1/timeseries.csv" <<'EOF' || bad "summary.json contents"
+import json, sys, csv
+s = json.load(open(sys.argv[1]))
+keys = ["spinup_time", "max_abs_nx_g", "t_max_nx", "max_abs_nx_after_spinup_g", "max_abs_ny_g",
+        "t_max_ny", "max_abs_ny_after_spinup_g", "max_abs_x", "max_abs_y", "max_abs_gamma",
+        "beat_period_y", "rhs_evaluations", "steps", "wall_seconds"]
+missing = [k for k in keys if k not in s]
+assert not missing, missing
+# rigid-gear spin-up J V / (R (f1 N R + M_y)) = 0.708 s; the elastic gear is within 0.5 %
+assert abs(s["spinup_time"] - 0.70814) < 0.005 * 0.708, s["spinup_time"]
+# the CSV agrees with the summary: max |x| over the rows (the summary refines between rows)
+rows = list(csv.DictReader(open(sys.argv[2])))
+mx = max(abs(float(r["x"])) for r in rows)
+assert mx <= s["max_abs_x"] * (1 + 1e-12) and mx > 0.999 * s["max_abs_x"], (mx, s["max_abs_x"])
+assert abs(float(rows[-1]["t"]) - 2.0) < 1e-12, rows[-1]["t"]
+EOF
+check 'grep -q "spin-up time" "$TMP/out.txt"' "no summary on stdout"
+
+# --no-plot, a file, and --set: larger f1 spins up sooner
+"$BIN" simulate "$SRC/examples/rg1.ini" --set contact.f1=0.8 --set run.t_end=0.8 --out "$TMP/f1" --no-plot >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 0 ]' "simulate with --set: $(cat "$TMP/err.txt")"
+check '[ ! -e "$TMP/f1/touchdown.png" ]' "--no-plot wrote a plot"
+python3 - "$TMP/rg1/summary.json" "$TMP/f1/summary.json" <<'EOF' || bad "f1 = 0.8 should shorten spin-up"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert b["spinup_time"] < a["spinup_time"], (a["spinup_time"], b["spinup_time"])
+EOF
+
+# bad input: exit 2, a message naming the key, nothing written
+"$BIN" simulate --set contact.f1=abc --out "$TMP/bad1" >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 2 ]' "bad value: exit status"
+check 'grep -q "f1" "$TMP/err.txt"' "bad value: message does not name the key: $(cat "$TMP/err.txt")"
+check '[ ! -e "$TMP/bad1/summary.json" ]' "bad value: output written"
+"$BIN" simulate "$TMP/none.ini" --out "$TMP/bad2" >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 2 ]' "missing file: exit status"
+check 'grep -q "none.ini" "$TMP/err.txt"' "missing file: message: $(cat "$TMP/err.txt")"
+"$BIN" simulate --set gear.J_x0z0=100 --out "$TMP/bad3" >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 2 ]' "mass matrix not positive definite: exit status"
+check 'grep -q "positive definite" "$TMP/err.txt"' "mass matrix: message: $(cat "$TMP/err.txt")"
+"$BIN" simulate --frobnicate >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 2 ]' "unknown option: exit status"
+"$BIN" simulate a.ini b.ini >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 2 ]' "two configs: exit status"
+
+# a solver failure: time, state and CVODE's reason, exit 1, nothing written
+"$BIN" simulate --set gear.lever_l=0.1 --set run.gamma0=1 --out "$TMP/fail" >/dev/null 2>"$TMP/err.txt"
+rc=$?
+check '[ $rc -eq 1 ]' "solver failure: exit status $rc: $(cat "$TMP/err.txt")"
+check 'grep -q "CVODE failed at t = " "$TMP/err.txt" && grep -q "CV_" "$TMP/err.txt"' "solver failure: message: $(cat "$TMP/err.txt")"
+check '[ ! -e "$TMP/fail/timeseries.csv" ]' "solver failure: output written"
+
+echo "cli_simulate: $passes passed, $fails failed"
+[ $fails -eq 0 ]
