@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "contact_internal.h"
+#include "random.h"
 #include "shimmy.h"
 
 #define PI 3.14159265358979323846
@@ -32,29 +33,17 @@ static double now(void)
 }
 
 static unsigned long long rng = 0x0123456789ABCDEFULL;
-static double urand(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
-}
-static double nrand(void)
-{
-    const double u = urand(), v = urand();
-    return sqrt(-2.0 * log(u + 1e-300)) * cos(2.0 * PI * v);
-}
 
 static void direction(double aspect, int it, double *v1, double *v2, double *aw)
 {
-    *v1 = nrand();
-    *v2 = nrand();
-    *aw = nrand();
+    *v1 = random_normal(&rng);
+    *v2 = random_normal(&rng);
+    *aw = random_normal(&rng);
     const double r = hypot(*v1 / aspect, *v2);
     if (it % 3 == 1)
-        *aw = copysign(r * (1.0 + 0.02 * nrand()), *aw);
+        *aw = copysign(r * (1.0 + 0.02 * random_normal(&rng)), *aw);
     else if (it % 3 == 2)
-        *aw = copysign(r * exp((it % 2 ? 6.0 : -6.0) * urand()), *aw);
+        *aw = copysign(r * exp((it % 2 ? 6.0 : -6.0) * random_uniform(&rng)), *aw);
 }
 
 typedef struct {
@@ -197,10 +186,13 @@ static int write_plot(const char *dir)
     }
     if (shimmy_file_commit(f, tmp, csv, &err))
         goto fail;
-    char script[4096];
+    char script[8192], qpng[2300], qcsv[2100];
+    snprintf(tmp, sizeof tmp, "%s.tmp", png);
+    if (shimmy_gnuplot_quote(qpng, sizeof qpng, tmp) || shimmy_gnuplot_quote(qcsv, sizeof qcsv, csv))
+        goto fail;
     snprintf(script, sizeof script,
              "set terminal pngcairo size 900,560 font ',10'\n"
-             "set output '%s.tmp'\n"
+             "set output %s\n"
              "set datafile separator ','\n"
              "set logscale xy\n"
              "set format y '10^{%%L}'\n"
@@ -210,18 +202,14 @@ static int write_plot(const char *dir)
              "set title 'RG-1 spot (b/a = 0.75, Hertz, f = 0.6/0.5, h a = 0.4): worst over all directions in each k bin'\n"
              "set arrow from 1, graph 0 to 1, graph 1 nohead dt 2\n"
              "set key bottom right\n"
-             "plot '%s' u 1:($2>0?$2:1/0) w lp pt 7 ps 0.6 lw 2 t 'table', "
+             "plot %s u 1:($2>0?$2:1/0) w lp pt 7 ps 0.6 lw 2 t 'table', "
              "'' u 1:($3>0?$3:1/0) w lp pt 5 ps 0.6 lw 2 t 'pade', "
              "'' u 1:($4>0?$4:1/0) w lp pt 9 ps 0.6 lw 2 t 'ellipsoid'\n"
              "unset output\n",
-             png, csv);
-    if (shimmy_gnuplot(script, &err))
+             qpng, qcsv);
+    const char *tmps[1] = {tmp}, *pngs[1] = {png};
+    if (shimmy_gnuplot_commit(script, 1, tmps, pngs, &err))
         goto fail;
-    snprintf(tmp, sizeof tmp, "%s.tmp", png);
-    if (rename(tmp, png) != 0) {
-        fprintf(stderr, "bench_contact: cannot rename %s\n", tmp);
-        return 1;
-    }
     printf("\nwrote %s and %s\n", csv, png);
     return 0;
 fail:

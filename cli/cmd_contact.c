@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -69,9 +70,8 @@ static int parse_row(char *s, double x[3])
     char *p = s;
     for (int k = 0; k < 3; k++) {
         char *end;
-        errno = 0;
         x[k] = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(x[k]))
+        if (end == p || !isfinite(x[k])) /* overflow gives inf; underflow a tiny value */
             return -1;
         p = end;
         while (*p == ' ' || *p == '\t')
@@ -178,25 +178,6 @@ static int run_rows(const shimmy_spot *spot, shimmy_friction_method method)
 
 /* ---- curves ---- */
 
-/* A path as a gnuplot single-quoted string ('' stands for a quote). */
-static void gp_quote(char *dst, size_t size, const char *s)
-{
-    size_t j = 0;
-    if (size < 3) {
-        if (size)
-            dst[0] = '\0';
-        return;
-    }
-    dst[j++] = '\'';
-    for (; *s && j + 3 < size; s++) {
-        if (*s == '\'')
-            dst[j++] = '\'';
-        dst[j++] = *s;
-    }
-    dst[j++] = '\'';
-    dst[j] = '\0';
-}
-
 enum { NMETHOD = 4 };
 
 static int write_curves_csv(const char *path, const shimmy_spot *spot, shimmy_friction *const *fr,
@@ -238,10 +219,14 @@ static int plot_curves(const char *dir, const char *csv, const shimmy_spot *spot
     snprintf(png[0], sizeof png[0], "%s/curves.png", dir);
     snprintf(png[1], sizeof png[1], "%s/curves_error.png", dir);
     for (int i = 0; i < 2; i++) {
-        snprintf(tmp[i], sizeof tmp[i], "%s.tmp", png[i]);
-        gp_quote(q_tmp[i], sizeof q_tmp[i], tmp[i]);
+        const int n = snprintf(tmp[i], sizeof tmp[i], "%s.%ld.tmp", png[i], (long)getpid());
+        if (n < 0 || (size_t)n >= sizeof tmp[i] ||
+            shimmy_gnuplot_quote(q_tmp[i], sizeof q_tmp[i], tmp[i]))
+            return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long for the plot script",
+                                    dir);
     }
-    gp_quote(q_csv, sizeof q_csv, csv);
+    if (shimmy_gnuplot_quote(q_csv, sizeof q_csv, csv))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long for the plot script", dir);
     const char *pressure = spot->pressure == SHIMMY_PRESSURE_UNIFORM ? "uniform"
                            : spot->pressure == SHIMMY_PRESSURE_HERTZ ? "Hertz"
                                                                      : "power";
@@ -287,16 +272,10 @@ static int plot_curves(const char *dir, const char *csv, const shimmy_spot *spot
     int rc = SHIMMY_OK;
     if (n < 0 || (size_t)n >= cap)
         rc = shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long for the plot script", dir);
+    const char *tmps[2] = {tmp[0], tmp[1]}, *pngs[2] = {png[0], png[1]};
     if (!rc)
-        rc = shimmy_gnuplot(s, err);
+        rc = shimmy_gnuplot_commit(s, 2, tmps, pngs, err);
     free(s);
-    for (int i = 0; i < 2 && !rc; i++)
-        if (rename(tmp[i], png[i]) != 0)
-            rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", png[i],
-                                  tmp[i], strerror(errno));
-    if (rc)
-        for (int i = 0; i < 2; i++)
-            remove(tmp[i]);
     return rc;
 }
 
@@ -373,7 +352,12 @@ int cmd_contact(int argc, char **argv)
     if (method_name && shimmy_friction_method_parse(method_name, &method) != SHIMMY_OK)
         return cli_usage_error(CMD, "--method '%s': expected exact, table, pade or ellipsoid",
                                method_name);
+    /* the spot at the nominal load: a, b, f1, f2 may come from their tables against load */
+    shimmy_contact_config nominal = cfg.contact;
+    nominal.load = SHIMMY_LOAD_CONSTANT;
+    shimmy_spot spot;
+    shimmy_spot_at(&nominal, 0.0, &spot);
     if (curves)
-        return run_curves(&cfg.contact.spot, curves);
-    return run_rows(&cfg.contact.spot, method);
+        return run_curves(&spot, curves);
+    return run_rows(&spot, method);
 }

@@ -1,7 +1,6 @@
 /* shimmy stability: the classical (non-holonomic tyre) verdict over a speed range, with root
  * locus and stability map; shimmy assess: that verdict beside the friction touchdown.
  * Every file is written under a temporary name and renamed (docs/stability.md). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,11 +27,10 @@ typedef struct {
     int plot;
 } stab_args;
 
-/* "A:B:N" with 0 < A < B and N >= 2. */
-static int parse_range(const char *s, double *a, double *b, int *n)
+/* "A:B:C" with A, B finite and C a whole number; -1 otherwise. */
+static int parse_triple(const char *s, double *a, double *b, double *c)
 {
     char *end;
-    errno = 0;
     *a = strtod(s, &end);
     if (end == s || *end != ':')
         return -1;
@@ -41,9 +39,18 @@ static int parse_range(const char *s, double *a, double *b, int *n)
     if (end == p || *end != ':')
         return -1;
     p = end + 1;
-    double c = strtod(p, &end);
-    if (end == p || *end != '\0' || errno || c != floor(c) || c < 2 || c > 1e7 ||
-        !isfinite(*a) || !isfinite(*b))
+    *c = strtod(p, &end);
+    if (end == p || *end != '\0' || !isfinite(*c) || *c != floor(*c) || !isfinite(*a) ||
+        !isfinite(*b))
+        return -1;
+    return 0;
+}
+
+/* "A:B:N" with N in [2, 1e7] (the caller checks 0 < A < B). */
+static int parse_range(const char *s, double *a, double *b, int *n)
+{
+    double c;
+    if (parse_triple(s, a, b, &c) != 0 || c < 2 || c > 1e7)
         return -1;
     *n = (int)c;
     return 0;
@@ -52,25 +59,14 @@ static int parse_range(const char *s, double *a, double *b, int *n)
 /* Values of a map SPEC: start:stop:count or a comma list of numbers. */
 static int parse_values(const char *spec, double **values, int *n)
 {
-    double a, b;
-    int count;
+    double a, b, c;
     *values = NULL;
     *n = 0;
     if (strchr(spec, ':')) {
-        char *end; /* start may exceed stop: a map runs either way */
-        a = strtod(spec, &end);
-        if (end == spec || *end != ':')
+        /* start may exceed stop: a map runs either way */
+        if (parse_triple(spec, &a, &b, &c) != 0 || c < 2 || c > MAX_MAP_VALUES || a == b)
             return -1;
-        const char *p = end + 1;
-        b = strtod(p, &end);
-        if (end == p || *end != ':')
-            return -1;
-        p = end + 1;
-        double c = strtod(p, &end);
-        if (end == p || *end != '\0' || c != floor(c) || c < 2 || c > MAX_MAP_VALUES ||
-            !isfinite(a) || !isfinite(b) || a == b)
-            return -1;
-        count = (int)c;
+        const int count = (int)c;
         *values = malloc(sizeof **values * (size_t)count);
         if (!*values)
             return -1;
@@ -90,11 +86,10 @@ static int parse_values(const char *spec, double **values, int *n)
     const char *p = spec;
     for (;;) {
         char *end;
-        errno = 0;
         double v = strtod(p, &end);
         while (*end == ' ')
             end++;
-        if (end == p || errno || !isfinite(v) || (*end != ',' && *end != '\0')) {
+        if (end == p || !isfinite(v) || (*end != ',' && *end != '\0')) {
             free(*values);
             *values = NULL;
             return -1;
@@ -305,38 +300,6 @@ static int write_map(const char *dir, const stab_map *map, shimmy_error *err)
 /* ---------------------------------------------------------------------------------------- */
 /* Plots (gnuplot writes a temporary name; we rename it when gnuplot succeeded)              */
 
-/* Append s to buf as a gnuplot single-quoted string ('' stands for a quote). */
-static void gp_quote(char *buf, size_t size, const char *s)
-{
-    size_t n = strlen(buf);
-    if (n + 1 < size)
-        buf[n++] = '\'';
-    for (; *s && n + 3 < size; s++) {
-        buf[n++] = *s;
-        if (*s == '\'')
-            buf[n++] = '\'';
-    }
-    if (n + 1 < size)
-        buf[n++] = '\'';
-    buf[n] = '\0';
-}
-
-static int run_plot(const char *script, const char *tmp_png, const char *png, shimmy_error *err)
-{
-    int rc = shimmy_gnuplot(script, err);
-    if (rc) {
-        remove(tmp_png);
-        return rc;
-    }
-    if (rename(tmp_png, png) != 0) {
-        int e = errno;
-        remove(tmp_png);
-        return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", png, tmp_png,
-                                strerror(e));
-    }
-    return SHIMMY_OK;
-}
-
 static int plot_root_locus(const char *dir, const shimmy_config *cfg, const shimmy_stability *r,
                            shimmy_error *err)
 {
@@ -358,9 +321,12 @@ static int plot_root_locus(const char *dir, const shimmy_config *cfg, const shim
     char *s = malloc(cap), qcsv[8600] = "", qtmp[8700] = "", qsrc[1100] = "";
     if (!s)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
-    gp_quote(qcsv, sizeof qcsv, csv);
-    gp_quote(qtmp, sizeof qtmp, tmp);
-    gp_quote(qsrc, sizeof qsrc, cfg->source);
+    if (shimmy_gnuplot_quote(qcsv, sizeof qcsv, csv) ||
+        shimmy_gnuplot_quote(qtmp, sizeof qtmp, tmp) ||
+        shimmy_gnuplot_quote(qsrc, sizeof qsrc, cfg->source)) {
+        free(s);
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long for the plot script", dir);
+    }
     size_t n = (size_t)snprintf(
         s, cap,
         "set terminal pngcairo size 900,900 font ',10' noenhanced\n"
@@ -393,7 +359,8 @@ static int plot_root_locus(const char *dir, const shimmy_config *cfg, const shim
         free(s);
         return shimmy_error_set(err, SHIMMY_EINVAL, "plot script too long");
     }
-    rc = run_plot(s, tmp, png, err);
+    const char *tmps[1] = {tmp}, *pngs[1] = {png};
+    rc = shimmy_gnuplot_commit(s, 1, tmps, pngs, err);
     free(s);
     return rc;
 }
@@ -408,10 +375,10 @@ static int plot_map(const char *dir, const stab_map *map, shimmy_error *err)
         return rc;
     snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
     char qg[8600] = "", qb[8600] = "", qt[8700] = "", qk[600] = "";
-    gp_quote(qg, sizeof qg, grid);
-    gp_quote(qb, sizeof qb, bnd);
-    gp_quote(qt, sizeof qt, tmp);
-    gp_quote(qk, sizeof qk, map->key);
+    if (shimmy_gnuplot_quote(qg, sizeof qg, grid) || shimmy_gnuplot_quote(qb, sizeof qb, bnd) ||
+        shimmy_gnuplot_quote(qt, sizeof qt, tmp) || shimmy_gnuplot_quote(qk, sizeof qk, map->key))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path or key too long for the plot script",
+                                dir);
     /* each grid point a cell: half the speed step by half the smallest value step */
     const shimmy_stability *r0 = &map->res[0];
     double hx = 0.5 * (r0->speeds[r0->nspeeds - 1] - r0->speeds[0]) / (r0->nspeeds - 1);
@@ -440,7 +407,8 @@ static int plot_map(const char *dir, const stab_map *map, shimmy_error *err)
                      qt, qk, qg, hx, hy, qg, hx, hy, qb);
     if (n < 0 || (size_t)n >= sizeof s)
         return shimmy_error_set(err, SHIMMY_EINVAL, "plot script too long");
-    return run_plot(s, tmp, png, err);
+    const char *tmps[1] = {tmp}, *pngs[1] = {png};
+    return shimmy_gnuplot_commit(s, 1, tmps, pngs, err);
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -588,11 +556,15 @@ int cmd_assess(int argc, char **argv)
         shimmy_stability_free(&res);
         return cli_fail(cmd, &err);
     }
-    printf("friction touchdown (%s law, %g s, %.2f s of computing): spin-up %.3f s, "
-           "max |n_y| %.2f g (%.2f g after spin-up), max |n_x| %.2f g, max |y| %.3g m\n",
+    char spinup[64] = "none within t_end", after[64] = "no spin-up";
+    if (isfinite(sum.spinup_time)) {
+        snprintf(spinup, sizeof spinup, "%.3f s", sum.spinup_time);
+        snprintf(after, sizeof after, "%.2f g after spin-up", sum.max_abs_ny_after_spinup_g);
+    }
+    printf("friction touchdown (%s law, %g s, %.2f s of computing): spin-up %s, "
+           "max |n_y| %.2f g (%s), max |n_x| %.2f g, max |y| %.3g m\n",
            shimmy_friction_method_name(cfg.contact.method), cfg.run.t_end, cli_now() - t0,
-           sum.spinup_time, sum.max_abs_ny_g, sum.max_abs_ny_after_spinup_g, sum.max_abs_nx_g,
-           sum.max_abs_y);
+           spinup, sum.max_abs_ny_g, after, sum.max_abs_nx_g, sum.max_abs_y);
     /* 1 g of lateral acceleration after spin-up: a vibration a pilot and the gear feel. */
     int vibrates = sum.max_abs_ny_after_spinup_g > 1.0 || sum.max_abs_ny_g > 1.0;
     if (res.stable && vibrates)

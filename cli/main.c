@@ -38,6 +38,10 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "keys")) {
         shimmy_config_describe(stdout);
+        if (fflush(stdout) != 0 || ferror(stdout)) {
+            fprintf(stderr, "shimmy keys: cannot write stdout\n");
+            return 1;
+        }
         return 0;
     }
     if (!strcmp(cmd, "--version")) {

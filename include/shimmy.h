@@ -487,6 +487,15 @@ int shimmy_mkdir_p(const char *path, shimmy_error *err);
 /* Run gnuplot on a script (text); the script's outputs are written by gnuplot itself. */
 int shimmy_gnuplot(const char *script, shimmy_error *err);
 
+/* Run gnuplot on a script that writes tmp_paths[0..n-1]; rename each onto paths[i] if gnuplot
+ * succeeded, else remove them: no half-drawn PNG is ever visible under its name. */
+int shimmy_gnuplot_commit(const char *script, int n, const char *const *tmp_paths,
+                          const char *const *paths, shimmy_error *err);
+
+/* Write s into dst as a gnuplot single-quoted string ('' stands for a quote); SHIMMY_EINVAL
+ * (dst empty) if it does not fit in size. */
+int shimmy_gnuplot_quote(char *dst, size_t size, const char *s);
+
 /* Print a double so that it reads back to the same value (%.17g, "nan" as given). */
 int shimmy_fprint_double(FILE *f, double x);
 

@@ -278,8 +278,9 @@ void cfg_key_expect(const cfg_key *key, char *buf, size_t size)
         return;
     }
     case CFG_TABLE:
-        snprintf(buf, size, "a table of pairs x:y separated by commas, x increasing, y %s %g (%s)",
-                 key->flags & CFG_LO_OPEN ? ">" : ">=", key->lo, key->what);
+        snprintf(buf, size,
+                 "a table of at most %d pairs x:y separated by commas, x increasing, y %s %g (%s)",
+                 SHIMMY_TABLE_MAX, key->flags & CFG_LO_OPEN ? ">" : ">=", key->lo, key->what);
         return;
     default:
         snprintf(buf, size, "%s from %g%s to %g%s (%s)",
@@ -305,7 +306,8 @@ static bool parse_number(const char *s, double *out)
     char *end;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || errno == ERANGE)
+    /* ERANGE on underflow still gives the nearest value; only overflow is out of reach */
+    if (end == s || (errno == ERANGE && isinf(v)))
         return false;
     while (*end == ' ' || *end == '\t')
         end++;
@@ -410,13 +412,34 @@ typedef struct {
     /* reader over text in memory, counting lines (Debian's inih gives the handler no line) */
     const char *cursor;
     int header_line; /* line of the last [section] header */
+    /* a table may go on over indented lines (inih's multiline values): its text so far */
+    int indented;                /* the line just read starts with a blank */
+    const cfg_key *table_key;    /* the key of the last line, if a table */
+    char table_text[4096];
+    int unknown_line;            /* header line of an unknown section not yet reported */
+    char unknown_name[128];
 } load_ctx;
+
+/* An unknown section whose header had no key after it: an error at its header line. */
+static int unknown_section_empty(load_ctx *ctx)
+{
+    if (!ctx->unknown_line || ctx->failed)
+        return 0;
+    char list[512];
+    section_list(list, sizeof list);
+    shimmy_error_set(ctx->err, SHIMMY_ECONFIG, "%s:%d: unknown section [%s]: expected one of %s",
+                     ctx->name, ctx->unknown_line, ctx->unknown_name, list);
+    ctx->failed = 1;
+    return 1;
+}
 
 static char *reader(char *str, int num, void *stream)
 {
     load_ctx *ctx = stream;
-    if (*ctx->cursor == '\0')
+    if (*ctx->cursor == '\0') {
+        unknown_section_empty(ctx);
         return NULL;
+    }
     int i = 0;
     while (i < num - 1 && ctx->cursor[0] != '\0') {
         char c = *ctx->cursor++;
@@ -426,12 +449,55 @@ static char *reader(char *str, int num, void *stream)
     }
     str[i] = '\0';
     ctx->line++;
+    /* inih would take the rest of a longer line for a new line: refuse it instead. */
+    if (i == num - 1 && str[i - 1] != '\n' && *ctx->cursor != '\0' && !ctx->failed) {
+        shimmy_error_set(ctx->err, SHIMMY_ECONFIG,
+                         "%s:%d: line longer than %d characters: expected shorter lines",
+                         ctx->name, ctx->line, num - 2);
+        ctx->failed = 1;
+        return NULL;
+    }
     const char *c = str;
     while (*c == ' ' || *c == '\t')
         c++;
-    if (*c == '[')
+    if (*c == '[' && !ctx->failed) {
         ctx->header_line = ctx->line;
+        /* a section is there from its header on, keys or not: an empty [contact] is a
+         * section without its keys, and a misspelt empty one is no silent no-op */
+        const char *end = strchr(c, ']');
+        if (end) {
+            char name[128];
+            snprintf(name, sizeof name, "%.*s", (int)(end - c - 1), c + 1);
+            const cfg_section *sec = find_section(name);
+            if (!sec) {
+                /* the handler names the first key of it; no key: the header, at the next */
+                if (unknown_section_empty(ctx))
+                    return NULL;
+                snprintf(ctx->unknown_name, sizeof ctx->unknown_name, "%s", name);
+                ctx->unknown_line = ctx->line;
+            } else if (unknown_section_empty(ctx)) {
+                return NULL;
+            }
+            for (int k = 0; k < NSECTIONS; k++)
+                if (sections[k] == sec && ctx->seen[k].section_line == 0)
+                    ctx->seen[k].section_line = ctx->line;
+        }
+    }
+    ctx->indented = c > str && *c != '\0' && *c != '\n' && *c != '\r' && *c != ';' && *c != '#';
     return str;
+}
+
+/* An indented line after a table's line carries more of its pairs (a text too long for the
+ * buffer is cut to an empty table, which fails to parse: never a silently shortened one). */
+static bool table_continues(load_ctx *ctx, const cfg_key *key, const char *value)
+{
+    if (!ctx->indented || ctx->table_key != key)
+        return false;
+    size_t n = strlen(ctx->table_text);
+    int m = snprintf(ctx->table_text + n, sizeof ctx->table_text - n, ", %s", value);
+    if (m < 0 || (size_t)m >= sizeof ctx->table_text - n)
+        ctx->table_text[0] = '\0';
+    return true;
 }
 
 static int handler(void *user, const char *section, const char *name, const char *value)
@@ -464,6 +530,25 @@ static int handler(void *user, const char *section, const char *name, const char
         ctx->failed = 1;
         return 1;
     }
+    const cfg_key *key = &sec->keys[k];
+    if (seen->line[k] && table_continues(ctx, key, value)) {
+        if (ctx->table_text[0] == '\0') {
+            shimmy_error_set(ctx->err, SHIMMY_ECONFIG,
+                             "%s:%d: [%s] %s (from line %d on): longer than %zu characters: "
+                             "expected at most %d pairs in shorter numbers",
+                             ctx->name, ctx->line, section, name, seen->line[k],
+                             sizeof ctx->table_text - 1, SHIMMY_TABLE_MAX);
+            ctx->failed = 1;
+        } else if (!store_value(key, ctx->table_text, ctx->cfg)) {
+            char expect[512];
+            cfg_key_expect(key, expect, sizeof expect);
+            shimmy_error_set(ctx->err, SHIMMY_ECONFIG,
+                             "%s:%d: [%s] %s (from line %d on) = '%.300s': expected %s", ctx->name,
+                             ctx->line, section, name, seen->line[k], ctx->table_text, expect);
+            ctx->failed = 1;
+        }
+        return 1;
+    }
     if (seen->line[k]) {
         shimmy_error_set(ctx->err, SHIMMY_ECONFIG,
                          "%s:%d: [%s] key '%s' given twice (first at line %d): expected it once",
@@ -472,6 +557,9 @@ static int handler(void *user, const char *section, const char *name, const char
         return 1;
     }
     seen->line[k] = ctx->line;
+    ctx->table_key = key->type == CFG_TABLE ? key : NULL;
+    if (ctx->table_key)
+        snprintf(ctx->table_text, sizeof ctx->table_text, "%s", value);
     if (!store_value(&sec->keys[k], value, ctx->cfg)) {
         char expect[512];
         cfg_key_expect(&sec->keys[k], expect, sizeof expect);
@@ -571,11 +659,11 @@ int shimmy_config_load(const char *path, int need, shimmy_config *cfg, shimmy_er
         if (got == 0)
             break;
     }
-    int bad = ferror(f);
+    int bad = ferror(f), e = errno;
     fclose(f);
     if (bad) {
         free(text);
-        return shimmy_error_set(err, SHIMMY_EIO, "%s: read error", path);
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot read: %s", path, strerror(e));
     }
     text[len] = '\0';
     if (memchr(text, '\0', len)) {
@@ -659,6 +747,17 @@ int shimmy_config_set(shimmy_config *cfg, const char *assignment, shimmy_error *
             return shimmy_error_set(err, SHIMMY_ECONFIG,
                                     "--set '%s': pressure is not 'power': expected "
                                     "contact.pressure=power first",
+                                    assignment);
+        /* a load kind needs its own keys: never run on a silent zero rise time or table */
+        if (!strcmp(key, "load") && c->load == SHIMMY_LOAD_RAMP && !(c->load_rise_time > 0))
+            return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                    "--set '%s': the ramp has no load_rise_time: expected "
+                                    "contact.load_rise_time and contact.load_initial first",
+                                    assignment);
+        if (!strcmp(key, "load") && c->load == SHIMMY_LOAD_TABLE && c->load_table.n == 0)
+            return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                    "--set '%s': there is no load_table: expected "
+                                    "contact.load_table first",
                                     assignment);
     }
     int need = SHIMMY_NEED_CONTACT | (trial.has_gear ? SHIMMY_NEED_GEAR : 0) |

@@ -20,7 +20,7 @@ struct shimmy_friction {
     shimmy_friction_method method;
     double p;                       /* pressure exponent it was prepared for */
     double aspect_min, aspect_max;  /* range of b/a */
-    contact_shape shape;            /* beta0, beta2 for p (aspect set per evaluation) */
+    contact_shape shape;            /* for p and the aspect of the spot it was made for */
     contact_table *table;           /* SHIMMY_FRICTION_TABLE only */
 };
 
@@ -116,6 +116,7 @@ void contact_shape_init(contact_shape *shape, double aspect, double p)
     shape->beta0 = beta0;
     shape->beta2 = beta0 / (2.0 * p + 3.0);
     shape->norm = (p + 1.0) / (PI * aspect);
+    contact_law_constants_init(shape);
 }
 
 void contact_load_from_moments(const shimmy_spot *spot, const double m[CONTACT_NMOMENTS],
@@ -238,24 +239,34 @@ void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *sp
         return;
     }
     double m[CONTACT_NMOMENTS];
-    contact_shape shape = friction->shape;
-    shape.aspect = spot->b / spot->a;
-    shape.norm = (shape.p + 1.0) / (PI * shape.aspect);
+    const double aspect = spot->b / spot->a;
+    /* the prepared shape serves as it is unless a(N), b(N) moved the aspect; evaluations
+     * then use a local one and leave the shared law untouched (thread-safe) */
+    const contact_shape *shape = &friction->shape;
+    contact_shape moved;
+    if (aspect != shape->aspect && friction->method != SHIMMY_FRICTION_TABLE) {
+        moved = *shape;
+        moved.aspect = aspect;
+        moved.norm = (moved.p + 1.0) / (PI * aspect);
+        if (friction->method != SHIMMY_FRICTION_EXACT)
+            contact_law_constants_init(&moved);
+        shape = &moved;
+    }
     switch (friction->method) {
     case SHIMMY_FRICTION_TABLE: {
-        const double asp = fmin(fmax(shape.aspect, friction->aspect_min), friction->aspect_max);
+        const double asp = fmin(fmax(aspect, friction->aspect_min), friction->aspect_max);
         contact_table_moments(friction->table, asp, v1, v2, aw, m);
         break;
     }
     case SHIMMY_FRICTION_PADE:
-        contact_pade_moments(&shape, v1, v2, aw, m);
+        contact_pade_moments(shape, v1, v2, aw, m);
         break;
     case SHIMMY_FRICTION_ELLIPSOID:
-        contact_ellipsoid_moments(&shape, v1, v2, aw, m);
+        contact_ellipsoid_moments(shape, v1, v2, aw, m);
         break;
     case SHIMMY_FRICTION_EXACT:
     default:
-        contact_moments_exact(&shape, v1, v2, aw, m);
+        contact_moments_exact(shape, v1, v2, aw, m);
         break;
     }
     contact_load_from_moments(spot, m, out);

@@ -22,6 +22,13 @@
 
 enum { CONTACT_NMOMENTS = 8 };
 
+/* Spot constants of the closed-form laws (contact_laws.c explains each): integrals of
+ * sigma0/N over the spot in units of a. They cost an elliptic integral or a quadrature, so a
+ * shape holds them once made rather than each evaluation recomputing them. */
+typedef struct {
+    double S11, S22, T1, T2, I11, I22, K12, L4, J;
+} contact_law_constants;
+
 /* A spot shape in units of a: ellipse of semi-axes 1 and aspect, pressure (1 - s^2)^p. */
 typedef struct {
     double aspect;   /* b/a */
@@ -29,10 +36,14 @@ typedef struct {
     double beta0;    /* int_{-1}^{1} (1 - u^2)^p du */
     double beta2;    /* int_{-1}^{1} u^2 (1 - u^2)^p du */
     double norm;     /* (p + 1)/(pi aspect): sigma0/N in units of a */
+    contact_law_constants law; /* for contact_pade_moments, contact_ellipsoid_moments */
 } contact_shape;
 
-/* Fill a shape for aspect b/a and exponent p. */
+/* Fill a shape for aspect b/a and exponent p (the law constants included). */
 void contact_shape_init(contact_shape *shape, double aspect, double p);
+
+/* Fill shape->law from its aspect, p, beta0, beta2 and norm. */
+void contact_law_constants_init(contact_shape *shape);
 
 /* Exact moments for kinematics (v1, v2, aw = a*omega), not all zero. */
 void contact_moments_exact(const contact_shape *shape, double v1, double v2, double aw,

@@ -37,18 +37,15 @@
 
 #define PI 3.14159265358979323846
 
-typedef struct {
-    double S11, S22, T1, T2, I11, I22, K12, L4, J;
-} spot_constants;
-
 /* Points of the angular midpoint rule on [0, pi/2]. The integrands are even about both ends
  * and their nearest complex singularity lies at distance d = atanh(min(aspect, 1/aspect)), so
  * the rule's error is about exp(-4 n d): n = 7/d keeps it near 1e-12. */
 static int angular_points(double aspect)
 {
-    const double e = aspect < 1.0 ? aspect : 1.0 / aspect;
-    const int n = 1 + (int)ceil(7.0 / atanh(e));
-    return n > 400 ? 400 : n;
+    const double e = aspect < 1.0 ? aspect : 1.0 / aspect, d = atanh(e);
+    if (!(d > 7.0 / 399.0)) /* at most 400 points; NaN too, before any conversion to int */
+        return 400;
+    return 1 + (int)ceil(7.0 / d);
 }
 
 /* K(m), E(m) by the arithmetic-geometric mean, sqrt(1 - m) = lam > 0 (m < 0 allowed). */
@@ -80,8 +77,9 @@ static void normalise(double *v1, double *v2, double *aw)
     *aw /= s;
 }
 
-static void constants_init(const contact_shape *shape, spot_constants *k)
+void contact_law_constants_init(contact_shape *shape)
 {
+    contact_law_constants *k = &shape->law;
     const double lam = shape->aspect, p = shape->p;
     /* angular integrals over [0, pi/2] of c^2 R, s^2 R, c^2 (c^2 - 2 s^2) R, c^2 R^3, s^2 R^3,
      * c^2 s^2 R^3 with R(phi) the spot's polar radius; closed form for the circle */
@@ -150,8 +148,7 @@ static void constants_init(const contact_shape *shape, spot_constants *k)
 void contact_pade_moments(const contact_shape *shape, double v1, double v2, double aw,
                           double m[CONTACT_NMOMENTS])
 {
-    spot_constants k;
-    constants_init(shape, &k);
+    const contact_law_constants k = shape->law;
     normalise(&v1, &v2, &aw);
     const double u2 = v1 * v1 + v2 * v2, u = sqrt(u2), z = fabs(aw);
     const double Q = k.I11 * v1 * v1 + k.I22 * v2 * v2, Tt = k.T1 + k.T2;
@@ -176,8 +173,7 @@ void contact_pade_moments(const contact_shape *shape, double v1, double v2, doub
 void contact_ellipsoid_moments(const contact_shape *shape, double v1, double v2, double aw,
                                double m[CONTACT_NMOMENTS])
 {
-    spot_constants k;
-    constants_init(shape, &k);
+    const contact_law_constants k = shape->law;
     const double rho = k.T1 + k.T2;
     normalise(&v1, &v2, &aw);
     const double d = 1.0 / sqrt(v1 * v1 + v2 * v2 + rho * rho * aw * aw);

@@ -171,8 +171,15 @@ int contact_table_make(double aspect_min, double aspect_max, double p, contact_t
         return shimmy_error_set(err, SHIMMY_ENOMEM, "friction table: out of memory (%d aspects)",
                                 na);
     }
-    for (int ia = 0; ia < tb->na; ia++)
+    contact_shape *shapes = malloc((size_t)tb->na * sizeof *shapes);
+    if (!shapes) {
+        contact_table_delete(tb);
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "friction table: out of memory");
+    }
+    for (int ia = 0; ia < tb->na; ia++) {
         tb->aspect[ia] = tb->na == 1 ? aspect_min : exp(tb->log_a0 + ia * tb->dlog);
+        contact_shape_init(&shapes[ia], tb->aspect[ia], p);
+    }
 
     const int NT = tb->nt, NU = tb->nu, NNODE = tb->nnode;
     const long total = (long)tb->na * 2 * NNODE;
@@ -182,12 +189,11 @@ int contact_table_make(double aspect_min, double aspect_max, double p, contact_t
         const int piece = (int)((idx / NNODE) % 2);
         const int node = (int)(idx % NNODE);
         const int i = node / (NU + 1), j = node % (NU + 1);
-        contact_shape shape;
-        contact_shape_init(&shape, tb->aspect[ia], p);
         double v1, v2, aw;
         node_direction(piece, (double)i / NT, (double)j / NU, tb->aspect[ia], &v1, &v2, &aw);
-        contact_moments_exact(&shape, v1, v2, aw, tb->data + node_offset(tb, ia, piece, i, j));
+        contact_moments_exact(&shapes[ia], v1, v2, aw, tb->data + node_offset(tb, ia, piece, i, j));
     }
+    free(shapes);
     for (int ia = 0; ia < tb->na; ia++)
         for (int piece = 0; piece < 2; piece++)
             piece_derivatives(tb->data + node_offset(tb, ia, piece, 0, 0), NT, NU);

@@ -35,8 +35,10 @@ int shimmy_file_commit(FILE *f, const char *tmp_path, const char *path, shimmy_e
     if (fclose(f) != 0)
         bad = 1;
     if (bad) {
+        int e = errno;
         remove(tmp_path);
-        return shimmy_error_set(err, SHIMMY_EIO, "%s: write failed: %s", path, strerror(errno));
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: write failed: %s", path,
+                                e ? strerror(e) : "stream error");
     }
     if (rename(tmp_path, path) != 0) {
         int e = errno;
@@ -92,6 +94,43 @@ int shimmy_gnuplot(const char *script, shimmy_error *err)
                                 "gnuplot failed (exit status %d); is gnuplot installed? "
                                 "(apt-get install gnuplot-nox)",
                                 WIFEXITED(rc) ? WEXITSTATUS(rc) : rc);
+    return SHIMMY_OK;
+}
+
+int shimmy_gnuplot_commit(const char *script, int n, const char *const *tmp_paths,
+                          const char *const *paths, shimmy_error *err)
+{
+    int rc = shimmy_gnuplot(script, err);
+    for (int i = 0; i < n && !rc; i++)
+        if (rename(tmp_paths[i], paths[i]) != 0)
+            rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", paths[i],
+                                  tmp_paths[i], strerror(errno));
+    if (rc)
+        for (int i = 0; i < n; i++)
+            remove(tmp_paths[i]);
+    return rc;
+}
+
+int shimmy_gnuplot_quote(char *dst, size_t size, const char *s)
+{
+    size_t j = 0;
+    if (size < 3) {
+        if (size)
+            dst[0] = '\0';
+        return SHIMMY_EINVAL;
+    }
+    dst[j++] = '\'';
+    for (; *s; s++) {
+        if (j + (*s == '\'' ? 2 : 1) + 2 > size) {
+            dst[0] = '\0';
+            return SHIMMY_EINVAL;
+        }
+        if (*s == '\'')
+            dst[j++] = '\'';
+        dst[j++] = *s;
+    }
+    dst[j++] = '\'';
+    dst[j] = '\0';
     return SHIMMY_OK;
 }
 

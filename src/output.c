@@ -118,19 +118,23 @@ int shimmy_write_summary_json(const char *path, const shimmy_summary *s, const s
 int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double spinup_time,
                                  shimmy_error *err)
 {
-    char png1[4096], png2[4096], tmp1[4200], tmp2[4200];
-    if (strchr(dir, '\'') || strchr(csv_path, '\''))
-        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: paths with a quote are not supported");
-    snprintf(png1, sizeof png1, "%s/touchdown.png", dir);
-    snprintf(png2, sizeof png2, "%s/accelerations.png", dir);
+    char png1[4096], png2[4096], tmp1[4200], tmp2[4200], q1[8500], q2[8500], qcsv[8500];
+    int n1 = snprintf(png1, sizeof png1, "%s/touchdown.png", dir);
+    int n2 = snprintf(png2, sizeof png2, "%s/accelerations.png", dir);
+    if (n1 < 0 || (size_t)n1 >= sizeof png1 || n2 < 0 || (size_t)n2 >= sizeof png2)
+        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: directory name too long: %.80s...",
+                                dir);
     snprintf(tmp1, sizeof tmp1, "%s.%ld.tmp", png1, (long)getpid());
     snprintf(tmp2, sizeof tmp2, "%s.%ld.tmp", png2, (long)getpid());
+    if (shimmy_gnuplot_quote(q1, sizeof q1, tmp1) || shimmy_gnuplot_quote(q2, sizeof q2, tmp2) ||
+        shimmy_gnuplot_quote(qcsv, sizeof qcsv, csv_path))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: path too long: %.80s...", csv_path);
     char mark[256] = "";
     if (isfinite(spinup_time))
         snprintf(mark, sizeof mark,
                  "set arrow 1 from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lc rgb 'gray40'\n",
                  spinup_time, spinup_time);
-    size_t cap = 8192 + 3 * strlen(csv_path) + strlen(tmp1) + strlen(tmp2);
+    size_t cap = 8192 + 6 * strlen(qcsv) + strlen(q1) + strlen(q2);
     char *script = malloc(cap);
     if (!script)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
@@ -138,44 +142,35 @@ int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double s
              "set datafile separator ','\n"
              "set key autotitle columnhead\n"
              "set terminal pngcairo size 1000,1000 font ',10'\n"
-             "set output '%s'\n"
+             "set output %s\n"
              "%s"
              "set multiplot layout 4,1 title 'Touchdown: translations, torsion and slip (cf. paper fig. 2)'\n"
              "set grid\n"
              "unset key\n"
              "set ylabel 'x, mm'\n"
-             "plot '%s' using 1:($2*1000) with lines lw 1.2 lc rgb '#1f77b4'\n"
+             "plot %s using 1:($2*1000) with lines lw 1.2 lc rgb '#1f77b4'\n"
              "set ylabel 'y, mm'\n"
-             "plot '%s' using 1:($3*1000) with lines lw 1.2 lc rgb '#d62728'\n"
+             "plot %s using 1:($3*1000) with lines lw 1.2 lc rgb '#d62728'\n"
              "set ylabel 'gamma, deg'\n"
-             "plot '%s' using 1:($4*180/pi) with lines lw 1.2 lc rgb '#2ca02c'\n"
+             "plot %s using 1:($4*180/pi) with lines lw 1.2 lc rgb '#2ca02c'\n"
              "set ylabel 'slip w, m/s'\n"
              "set xlabel 't, s'\n"
-             "plot '%s' using 1:6 with lines lw 1.2 lc rgb '#9467bd'\n"
+             "plot %s using 1:6 with lines lw 1.2 lc rgb '#9467bd'\n"
              "unset multiplot\n"
              "set terminal pngcairo size 1000,600 font ',10'\n"
-             "set output '%s'\n"
+             "set output %s\n"
              "set multiplot layout 2,1 title 'Touchdown: wheel accelerations (cf. paper fig. 3)'\n"
              "set xlabel ''\n"
              "set ylabel 'n_x, g'\n"
-             "plot '%s' using 1:7 with lines lw 1.2 lc rgb '#1f77b4'\n"
+             "plot %s using 1:7 with lines lw 1.2 lc rgb '#1f77b4'\n"
              "set ylabel 'n_y, g'\n"
              "set xlabel 't, s'\n"
-             "plot '%s' using 1:8 with lines lw 1.2 lc rgb '#d62728'\n"
+             "plot %s using 1:8 with lines lw 1.2 lc rgb '#d62728'\n"
              "unset multiplot\n"
              "set output\n",
-             tmp1, mark, csv_path, csv_path, csv_path, csv_path, tmp2, csv_path, csv_path);
-    int status = shimmy_gnuplot(script, err);
+             q1, mark, qcsv, qcsv, qcsv, qcsv, q2, qcsv, qcsv);
+    const char *tmps[2] = {tmp1, tmp2}, *pngs[2] = {png1, png2};
+    int status = shimmy_gnuplot_commit(script, 2, tmps, pngs, err);
     free(script);
-    if (status) {
-        remove(tmp1);
-        remove(tmp2);
-        return status;
-    }
-    if (rename(tmp1, png1) != 0 || rename(tmp2, png2) != 0) {
-        remove(tmp1);
-        remove(tmp2);
-        return shimmy_error_set(err, SHIMMY_EIO, "plots: cannot rename into %s", dir);
-    }
-    return SHIMMY_OK;
+    return status;
 }

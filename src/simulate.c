@@ -13,6 +13,7 @@
 #include "gear_internal.h"
 
 #define G_STD 9.80665
+#define SIM_MAX_ROWS 1e7
 
 enum { X = SHIMMY_X, Y = SHIMMY_Y, G = SHIMMY_GAMMA, B = SHIMMY_BETA, NQ = SHIMMY_NQ };
 /* State: q, qd, then three energies accumulated by integrating their power. */
@@ -519,6 +520,12 @@ int sim_run(const shimmy_config *cfg, const shimmy_friction *friction,
                                 "atol > 0, max_step >= 0 (got %g, %g, %g, %g, %g, %g)",
                                 run->V, run->t_end, run->output_step, run->rtol, run->atol,
                                 run->max_step);
+    /* rows are buffered: bound their number before converting it to size_t */
+    if (!(run->t_end / run->output_step <= SIM_MAX_ROWS))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "[run]: t_end / output_step = %g output rows: expected at most %g "
+                                "(raise output_step)",
+                                run->t_end / run->output_step, (double)SIM_MAX_ROWS);
 
     sim_data sd;
     status = sim_setup(&sd, cfg, friction, err);
@@ -555,11 +562,12 @@ int sim_run(const shimmy_config *cfg, const shimmy_friction *friction,
     abstol = N_VNew_Serial(NSTATE, ctx);
     mem = CVodeCreate(CV_BDF, ctx);
     A = SUNDenseMatrix(NSTATE, NSTATE, ctx);
-    if (!y || !abstol || !mem || !A) {
+    if (y && A)
+        LS = SUNLinSol_Dense(y, A, ctx);
+    if (!y || !abstol || !mem || !A || !LS) {
         status = shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory creating CVODE");
         goto done;
     }
-    LS = SUNLinSol_Dense(y, A, ctx);
     double *cv = N_VGetArrayPointer(y), s[NSTATE]; /* CVODE's state, the physical one */
     memset(s, 0, sizeof s);
     s[X] = run->x0;

@@ -98,5 +98,11 @@ ls "$TMP/curves/sub" | grep -q tmp && bad "temporary files left" || ok
 # the curves' exact column reaches the pure-spin and pure-sliding limits at the ends
 awk -F, 'NR == 2 { if ($2 < 0.99) exit 1 } END { }' "$TMP/curves/sub/curves.csv" && ok || bad "curves: F1 at a w/u = 0.01"
 
+# a subnormal input is a number (strtod's underflow ERANGE is no error); overflow is refused
+printf 'v1,v2,omega\n-1e-310,0,5\n' | "$BIN" contact "$TMP/circle.ini" >"$TMP/tiny.csv" 2>"$TMP/err" \
+    && [ "$(wc -l <"$TMP/tiny.csv")" -eq 2 ] && ok || bad "subnormal v1 refused: $(cat "$TMP/err")"
+printf 'v1,v2,omega\n1e400,0,5\n' | "$BIN" contact "$TMP/circle.ini" >/dev/null 2>"$TMP/err"
+[ $? -eq 2 ] && grep -q "line 2" "$TMP/err" && ok || bad "overflowing v1 accepted"
+
 echo "cli_contact: $pass passed, $fail failed"
 [ $fail -eq 0 ]

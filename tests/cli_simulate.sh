@@ -78,5 +78,11 @@ check '[ $rc -eq 1 ]' "solver failure: exit status $rc: $(cat "$TMP/err.txt")"
 check 'grep -q "CVODE failed at t = " "$TMP/err.txt" && grep -q "CV_" "$TMP/err.txt"' "solver failure: message: $(cat "$TMP/err.txt")"
 check '[ ! -e "$TMP/fail/timeseries.csv" ]' "solver failure: output written"
 
+# a quote in the output directory: gnuplot gets it quoted, the figures are written
+"$BIN" simulate --set run.t_end=0.05 --out "$TMP/it's" >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 0 ]' "quote in --out: exit status: $(cat "$TMP/err.txt")"
+check '[ -s "$TMP/it'"'"'s/touchdown.png" ] && [ -s "$TMP/it'"'"'s/accelerations.png" ]' "quote in --out: figures"
+check '[ -z "$(ls "$TMP/it'"'"'s" | grep tmp)" ]' "quote in --out: temporary files left behind"
+
 echo "cli_simulate: $passes passed, $fails failed"
 [ $fails -eq 0 ]

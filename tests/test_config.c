@@ -134,6 +134,15 @@ static void test_structure_errors(void)
     snprintf(where, sizeof where, "case.ini:%d:", line + 2);
     expect_error(text, "unknown section", where, "unknown section [brakes]", "[contact]");
 
+    /* an unknown section with no key is named at its header, before the next or at the end */
+    line = edit_rg1("f2", "f2 = 0.5\n[brakes]\n; nothing\n[contact]", text, sizeof text);
+    snprintf(where, sizeof where, "case.ini:%d:", line + 1);
+    expect_error(text, "empty unknown section", where, "unknown section [brakes]", NULL);
+    snprintf(text, sizeof text, "%s[brakes]\n", shimmy_config_rg1_text());
+    expect_error(text, "empty unknown section at the end", "unknown section [brakes]", NULL, NULL);
+    /* an empty known section is there, without its keys */
+    expect_error("[contact]\n", "empty [contact]", "case.ini:1:", "has no key", NULL);
+
     line = edit_rg1("f2", "f2 = 0.5\nf2 = 0.4", text, sizeof text);
     snprintf(where, sizeof where, "case.ini:%d:", line + 1);
     expect_error(text, "duplicate key", where, "given twice", NULL);
@@ -297,8 +306,46 @@ static void test_tables_and_loads(void)
     CHECK(shimmy_table_eval(&t, -1) == 7 && shimmy_table_eval(&t, 99) == 7, "one-node table");
 }
 
+/* A table over indented continuation lines (lines hold 198 characters): all 64 pairs, in
+ * order; a 65th, an indented line after a scalar and an overlong line are refused. */
+static void test_long_tables(void)
+{
+    char tab[4096], text[16384];
+    size_t n = (size_t)snprintf(tab, sizeof tab, "semi_axis_a_table = ");
+    for (int i = 0; i < SHIMMY_TABLE_MAX; i++) {
+        const char *sep = i == 0 ? "" : i % 8 ? ", " : ",\n    "; /* 8 pairs a line */
+        n += (size_t)snprintf(tab + n, sizeof tab - n, "%s%d:%.4f", sep, 1000 * (i + 1),
+                              0.05 + 0.0005 * i);
+    }
+    edit_rg1("semi_axis_a", tab, text, sizeof text);
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    CHECK(shimmy_config_load_string(text, "long.ini", ALL, &cfg, &err) == SHIMMY_OK,
+          "table over continuation lines: %s", err.message);
+    const shimmy_table *t = &cfg.contact.a_of_N;
+    CHECK(t->n == SHIMMY_TABLE_MAX, "%d pairs read", t->n);
+    for (int i = 0; i < t->n; i++)
+        CHECK(t->x[i] == 1000.0 * (i + 1) && fabs(t->y[i] - (0.05 + 0.0005 * i)) < 1e-15,
+              "pair %d: %g:%g", i, t->x[i], t->y[i]);
+    /* the next key is read as usual after the table */
+    CHECK_NEAR(cfg.contact.spot.b, 0.06, 0, "b after the table");
+
+    snprintf(tab + n, sizeof tab - n, ",\n    99000:0.09");
+    edit_rg1("semi_axis_a", tab, text, sizeof text);
+    expect_error(text, "65 pairs", "semi_axis_a_table", "at most 64 pairs", NULL);
+    edit_rg1("f1", "f1 = 0.6\n    0.7", text, sizeof text);
+    expect_error(text, "continuation of a scalar", "'f1' given twice", NULL, NULL);
+    char line[400];
+    snprintf(line, sizeof line, "semi_axis_a = 0.08 %0*d", 250, 0);
+    const int at = edit_rg1("semi_axis_a", line, text, sizeof text);
+    char where[32];
+    snprintf(where, sizeof where, "case.ini:%d:", at);
+    expect_error(text, "overlong line", where, "longer than 198 characters", NULL);
+}
+
 int main(void)
 {
+    test_long_tables();
     test_rg1_values();
     test_value_errors();
     test_missing_keys();

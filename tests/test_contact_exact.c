@@ -148,30 +148,30 @@ typedef struct {
     double A, p, v1, v2, w; /* aspect, exponent, kinematics with w = a omega */
 } quad_case;
 
+/* Legendre polynomial P_n(z), and its derivative in *dp. */
+static double legendre(int n, double z, double *dp)
+{
+    double p0 = 1.0, p1 = z;
+    for (int k = 2; k <= n; k++) {
+        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+    }
+    *dp = n * (z * p1 - p0) / (z * z - 1.0);
+    return p1;
+}
+
 static void gauss_legendre(int n, double *x, double *w)
 {
     for (int i = 0; i < n; i++) {
-        double z = cos(PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
+        double z = cos(PI * (i + 0.75) / (n + 0.5)), dp;
         for (int it = 0; it < 100; it++) {
-            double p0 = 1.0, p1 = z;
-            for (int k = 2; k <= n; k++) {
-                const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1.0);
-            const double dz = p1 / dp;
+            const double dz = legendre(n, z, &dp) / dp;
             z -= dz;
             if (fabs(dz) < 1e-16)
                 break;
         }
-        double p0 = 1.0, p1 = z;
-        for (int k = 2; k <= n; k++) {
-            const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-            p0 = p1;
-            p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1.0);
+        legendre(n, z, &dp);
         x[i] = z;
         w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
     }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "check.h"
+#include "random.h"
 #include "contact_internal.h"
 
 #define PI 3.14159265358979323846
@@ -12,18 +13,6 @@
 typedef void (*law_fn)(const contact_shape *, double, double, double, double *);
 
 static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
-static double urand(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
-}
-static double nrand(void)
-{
-    const double u = urand(), v = urand();
-    return sqrt(-2.0 * log(u + 1e-300)) * cos(2.0 * PI * v);
-}
 
 /* Circle, isotropic, h = 0: F = -fN v/(u + b|aw|), Mz = -m0 fNa aw/(|aw| + c u) (MODEL.md). */
 static void check_pade_circle(double p, double b, double m0, double c, const char *name)
@@ -32,8 +21,9 @@ static void check_pade_circle(double p, double b, double m0, double c, const cha
     contact_shape_init(&sh, 1.0, p);
     double worst_f = 0, worst_m = 0;
     for (int it = 0; it < 20000; it++) {
-        const double s = exp(4.0 * nrand());
-        const double v1 = nrand() * s, v2 = nrand() * s, aw = nrand();
+        const double s = exp(4.0 * random_normal(&rng));
+        const double v1 = random_normal(&rng) * s, v2 = random_normal(&rng) * s;
+        const double aw = random_normal(&rng);
         double m[CONTACT_NMOMENTS];
         contact_pade_moments(&sh, v1, v2, aw, m);
         const double u = hypot(v1, v2);
@@ -52,7 +42,7 @@ static void check_ellipsoid_circle(double p, double rho, const char *name)
     contact_shape_init(&sh, 1.0, p);
     double worst = 0;
     for (int it = 0; it < 20000; it++) {
-        const double v1 = nrand(), v2 = nrand(), aw = nrand();
+        const double v1 = random_normal(&rng), v2 = random_normal(&rng), aw = random_normal(&rng);
         double m[CONTACT_NMOMENTS];
         contact_ellipsoid_moments(&sh, v1, v2, aw, m);
         const double d = sqrt(v1 * v1 + v2 * v2 + rho * rho * aw * aw);
@@ -138,8 +128,9 @@ static void check_invariants(law_fn law, double aspect, double p, const char *na
     double worst_power = 0, worst_sym = 0, worst_hom = 0;
     static const unsigned parity[CONTACT_NMOMENTS] = {1u, 2u, 4u, 4u, 7u, 4u, 2u, 2u};
     for (int it = 0; it < 40000; it++) {
-        const double s = exp(3.0 * nrand());
-        const double v1 = nrand() * s, v2 = nrand() * s, aw = nrand();
+        const double s = exp(3.0 * random_normal(&rng));
+        const double v1 = random_normal(&rng) * s, v2 = random_normal(&rng) * s;
+        const double aw = random_normal(&rng);
         double m[CONTACT_NMOMENTS], mf[CONTACT_NMOMENTS], ms[CONTACT_NMOMENTS];
         law(&sh, v1, v2, aw, m);
         const double q = sqrt(v1 * v1 + v2 * v2 + aw * aw);
@@ -171,7 +162,7 @@ static double worst_error(law_fn law, double aspect, double p)
     contact_shape_init(&sh, aspect, p);
     double worst = 0;
     for (int it = 0; it < 5000; it++) {
-        const double v1 = nrand(), v2 = nrand(), aw = nrand();
+        const double v1 = random_normal(&rng), v2 = random_normal(&rng), aw = random_normal(&rng);
         double m[CONTACT_NMOMENTS], me[CONTACT_NMOMENTS];
         law(&sh, v1, v2, aw, m);
         contact_moments_exact(&sh, v1, v2, aw, me);
@@ -181,8 +172,52 @@ static double worst_error(law_fn law, double aspect, double p)
     return worst;
 }
 
+/* A law prepared for one aspect, evaluated on a spot whose a(N), b(N) moved it: its spot
+ * constants are kept for the prepared aspect only, so they must follow the spot. Pure spin
+ * against the exact resultants of the moved spot (both laws are exact there, rolling shift
+ * included); any direction against the law of a shape made for the moved aspect. */
+static void check_moved_aspect(shimmy_friction_method method, const char *name)
+{
+    shimmy_spot spot = {.a = 0.08, .b = 0.06, .pressure = SHIMMY_PRESSURE_HERTZ,
+                        .exponent = 0.5, .f1 = 0.6, .f2 = 0.5, .h = 5.0, .N = 1e4, .delta = 0.0};
+    shimmy_friction *fr = NULL;
+    shimmy_error err = {0};
+    CHECK(shimmy_friction_make(method, &spot, 0.4, 1.0, &fr, &err) == SHIMMY_OK, "%s: make: %s",
+          name, err.message);
+    if (!fr)
+        return;
+    shimmy_spot moved = spot;
+    moved.b = 0.036; /* aspect 0.45 */
+    shimmy_contact_load L, Le;
+    shimmy_friction_eval(fr, &moved, 0.0, 0.0, -3.0, &L);
+    CHECK(shimmy_contact_exact(&moved, 0.0, 0.0, -3.0, &Le, &err) == SHIMMY_OK, "%s: exact", name);
+    const double fN = spot.f1 * spot.N;
+    CHECK_NEAR(L.F1, Le.F1, 1e-9 * fN, name);
+    CHECK_NEAR(L.F2, Le.F2, 1e-9 * fN, name);
+    CHECK_NEAR(L.Mz, Le.Mz, 1e-9 * fN * spot.a, name);
+    CHECK(fabs(Le.F2) > 1e-3 * fN, "%s: the rolling shift gives pure spin a side force", name);
+
+    contact_shape sh;
+    contact_shape_init(&sh, moved.b / moved.a, moved.exponent);
+    double m[CONTACT_NMOMENTS];
+    const double v1 = 0.7, v2 = -0.2, omega = 4.0;
+    if (method == SHIMMY_FRICTION_PADE)
+        contact_pade_moments(&sh, v1, v2, moved.a * omega, m);
+    else
+        contact_ellipsoid_moments(&sh, v1, v2, moved.a * omega, m);
+    contact_load_from_moments(&moved, m, &Le);
+    shimmy_friction_eval(fr, &moved, v1, v2, omega, &L);
+    CHECK_NEAR(L.F1, Le.F1, 1e-12 * fN, name);
+    CHECK_NEAR(L.F2, Le.F2, 1e-12 * fN, name);
+    CHECK_NEAR(L.Mz, Le.Mz, 1e-12 * fN * spot.a, name);
+    shimmy_friction_delete(fr);
+}
+
 int main(void)
 {
+    check_moved_aspect(SHIMMY_FRICTION_PADE, "pade, aspect moved by the load");
+    check_moved_aspect(SHIMMY_FRICTION_ELLIPSOID, "ellipsoid, aspect moved by the load");
+
     check_pade_circle(0.0, 1.0, 2.0 / 3.0, 8.0 / 3.0, "pade uniform circle");
     check_pade_circle(0.5, 8.0 / (3.0 * PI), 3.0 * PI / 16.0, 15.0 * PI / 16.0,
                       "pade Hertz circle");

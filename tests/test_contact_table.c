@@ -6,23 +6,12 @@
 #include <stdio.h>
 
 #include "check.h"
+#include "random.h"
 #include "contact_internal.h"
 
 #define PI 3.14159265358979323846
 
 static unsigned long long rng = 0x2545F4914F6CDD1DULL;
-static double urand(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
-}
-static double nrand(void)
-{
-    const double u = urand(), v = urand();
-    return sqrt(-2.0 * log(u + 1e-300)) * cos(2.0 * PI * v);
-}
 
 /* Odd components of each moment (bit 0 v1, bit 1 v2, bit 2 aw); see src/contact_table.c. */
 static const unsigned parity[CONTACT_NMOMENTS] = {1u, 2u, 4u, 4u, 7u, 4u, 2u, 2u};
@@ -37,19 +26,19 @@ static double flip_sign(int k, unsigned flip)
  * the pure-spin and pure-sliding poles. */
 static void direction(double aspect, int it, double *v1, double *v2, double *aw)
 {
-    *v1 = nrand();
-    *v2 = nrand();
-    *aw = nrand();
+    *v1 = random_normal(&rng);
+    *v2 = random_normal(&rng);
+    *aw = random_normal(&rng);
     const double r = hypot(*v1 / aspect, *v2);
     switch (it % 3) {
     case 1:
-        *aw = copysign(r * (1.0 + 0.02 * nrand()), *aw);
+        *aw = copysign(r * (1.0 + 0.02 * random_normal(&rng)), *aw);
         break;
     case 2:
         if (it % 2)
-            *aw = copysign(r * exp(6.0 * urand()), *aw);
+            *aw = copysign(r * exp(6.0 * random_uniform(&rng)), *aw);
         else
-            *aw = copysign(r * exp(-6.0 * urand()), *aw);
+            *aw = copysign(r * exp(-6.0 * random_uniform(&rng)), *aw);
         break;
     default:
         break;
@@ -96,7 +85,7 @@ int main(void)
         contact_shape_init(&sh, 0.75, 0.5);
         double worst = 0;
         for (int it = 0; it < 2000; it++) {
-            double v1 = nrand(), v2 = nrand(), aw = nrand(), m[8], mf[8];
+            double v1 = random_normal(&rng), v2 = random_normal(&rng), aw = random_normal(&rng), m[8], mf[8];
             const unsigned flip = 1u + (unsigned)(it % 7);
             contact_moments_exact(&sh, v1, v2, aw, m);
             contact_moments_exact(&sh, flip & 1u ? -v1 : v1, flip & 2u ? -v2 : v2,
