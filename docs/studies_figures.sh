@@ -18,7 +18,7 @@ rm -rf "$W/h" "$W/f1" "$W/speed" "$W/map" "$W/conv" "$W/ramp" "$W/f1_03"
 "$BIN" sweep "$CFG" --vary contact.regularisation=1e-3,3e-4,1e-4,3e-5,1e-5 \
     --vary run.rtol=1e-6,1e-8 --no-plot --out "$W/conv"
 # a rising normal load instead of the paper's constant one
-"$BIN" sweep "$CFG" --set contact.load=ramp --set contact.load_initial=0 \
+"$BIN" sweep "$CFG" --set contact.load_initial=0 --set contact.load_rise_time=0.1 --set contact.load=ramp \
     --vary contact.load_rise_time=0.02,0.05,0.1,0.2 --no-plot --out "$W/ramp"
 "$BIN" simulate "$CFG" --set contact.f1=0.3 --out "$W/f1_03" >/dev/null
 cp "$W/h/sweep.png" "$IMG/studies_h_all.png"
