@@ -7,10 +7,10 @@
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "gear_internal.h"
+#include "sim_kernels.h"
 
 #define G_STD 9.80665
 #define SIM_MAX_ROWS 1e7
@@ -562,12 +562,16 @@ int sim_run(const shimmy_config *cfg, const shimmy_friction *friction,
     abstol = N_VNew_Serial(NSTATE, ctx);
     mem = CVodeCreate(CV_BDF, ctx);
     A = SUNDenseMatrix(NSTATE, NSTATE, ctx);
-    if (y && A)
-        LS = SUNLinSol_Dense(y, A, ctx);
+    if (A)
+        LS = sim_kernels_dense_solver(A, ctx);
     if (!y || !abstol || !mem || !A || !LS) {
         status = shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory creating CVODE");
         goto done;
     }
+    /* the library's kernels are unoptimised: ours, of the same arithmetic (sim_kernels.h) */
+    sim_kernels_vector(y);
+    sim_kernels_vector(abstol);
+    sim_kernels_matrix(A);
     double *cv = N_VGetArrayPointer(y), s[NSTATE]; /* CVODE's state, the physical one */
     memset(s, 0, sizeof s);
     s[X] = run->x0;
