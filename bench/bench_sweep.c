@@ -2,6 +2,7 @@
  * included) with 1 and 2 jobs side by side, the speed-up, and the time 10^4 cases would take.
  * Also the engine's own cost per case (a case that does nothing).
  * usage: bench_sweep [CASES (default 200)] [DIR (default /tmp)] [REPEATS (default 2, best of)] */
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +23,25 @@ static int empty_case(void *user, size_t index, const shimmy_config *cfg,
                       shimmy_summary *summary, shimmy_error *err)
 {
     return SHIMMY_OK;
+}
+
+/* Remove a sweep directory (files only: journal, sweep.csv, lock); no shell, any name. */
+static int remove_dir(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return -1;
+    struct dirent *e;
+    int rc = 0;
+    while ((e = readdir(d)) != NULL) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
+            continue;
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        rc |= unlink(path);
+    }
+    closedir(d);
+    return rc | rmdir(dir);
 }
 
 /* Seconds for one sweep of `cases` RG-1 cases over (h, f1) in a fresh directory. */
@@ -45,7 +65,7 @@ static double time_sweep(int cases, int jobs, shimmy_sweep_case_fn fn, const cha
         fprintf(stderr, "bench_sweep: %s\n", err.message);
         exit(1);
     }
-    char dir[512], cmd[600];
+    char dir[512];
     snprintf(dir, sizeof dir, "%s/bench_sweep.%ld.%s.%d", root, (long)getpid(), tag, jobs);
     shimmy_sweep_options opt = {.jobs = jobs, .plots = 0, .run_case = fn};
     shimmy_sweep_report rep;
@@ -56,8 +76,7 @@ static double time_sweep(int cases, int jobs, shimmy_sweep_case_fn fn, const cha
         fprintf(stderr, "bench_sweep: %s (%zu failed)\n", err.message, rep.failed);
         exit(1);
     }
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
+    if (remove_dir(dir) != 0)
         fprintf(stderr, "bench_sweep: could not remove %s\n", dir);
     shimmy_sweep_free(s);
     return dt;

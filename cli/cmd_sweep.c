@@ -1,7 +1,6 @@
 /* shimmy sweep CONFIG --vary S.K=SPEC... --out DIR [--jobs N] [--resume] [--no-plot]:
  * parameter studies over touchdowns; see src/sweep.c for the journal and resume. */
 #include <errno.h>
-#include <omp.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,7 +46,8 @@ static void usage(FILE *f)
           "                  several --vary make the full product, the last varying fastest\n"
           "  --out DIR       DIR/sweep.csv (one row per case, in case order), DIR/journal*.csv,\n"
           "                  DIR/sweep.png (1 varied key) or DIR/sweep_map.png (2 keys)\n"
-          "  --jobs N        cases in parallel (OpenMP); default: all cores\n"
+          "  --jobs N        cases in parallel (OpenMP); default: OMP_NUM_THREADS, else all\n"
+          "                  cores\n"
           "  --resume        continue a sweep killed or interrupted in DIR\n"
           "  --set S.K=V     override of CONFIG before the sweep (part of its identity)\n"
           "  --no-plot       no gnuplot PNGs\n"
@@ -78,6 +78,10 @@ static char *identity_text(const char *path, const char *const *sets, int nsets)
             t = u;
             cap *= 2;
         }
+    }
+    if (ferror(f)) { /* a partial identity would not match a resumed sweep's */
+        free(t);
+        t = NULL;
     }
     fclose(f);
     for (int i = 0; t && i < nsets; i++) {
@@ -203,7 +207,7 @@ static int sweep_main(int argc, char **argv, int rank, int use_mpi)
     prog.bar.tty = prog.bar.tty && rank == 0;
     prog.t0 = cli_now();
     shimmy_sweep_options opt = {
-        .jobs = jobs > 0 ? jobs : omp_get_num_procs(),
+        .jobs = jobs, /* 0: OMP_NUM_THREADS, else all cores (shimmy_sweep_run) */
         .resume = resume,
         .plots = plots,
         .mpi = use_mpi,

@@ -3,9 +3,9 @@
  * One public header. Conventions are those of shared/MODEL.md: SI units, forces and torques on
  * the wheel from the runway, spot frame (xi1 along the heading, xi2 to its left).
  *
- * Style: a constant model (shimmy_config, shimmy_model) is read-only while a run goes; each run
- * owns its state. Every call that can fail returns an int status (shimmy_status) and, where an
- * error sink is given, a message saying what, where and what was expected.
+ * Style: the model (a shimmy_config, a prepared shimmy_friction) is read-only while a run goes;
+ * each run owns its state. Every call that can fail returns an int status (shimmy_status) and,
+ * where an error sink is given, a message saying what, where and what was expected.
  */
 #ifndef SHIMMY_H
 #define SHIMMY_H
@@ -365,7 +365,7 @@ typedef void (*shimmy_sweep_progress_fn)(void *user, size_t done, size_t total,
                                          size_t done_at_start);
 
 typedef struct {
-    int jobs;                          /* OpenMP threads; <= 0: all cores */
+    int jobs;                          /* OpenMP threads; <= 0: OMP_NUM_THREADS, else all cores */
     int resume;                        /* continue the journals in dir (else dir must hold none) */
     int plots;                         /* gnuplot PNGs beside sweep.csv */
     int mpi;                           /* share cases among MPI ranks (MPI initialised by caller) */
@@ -373,7 +373,8 @@ typedef struct {
     void *run_case_user;
     shimmy_sweep_progress_fn progress; /* NULL: none */
     void *progress_user;
-    int (*should_stop)(void *user);    /* non-zero: start no new case, return SHIMMY_EINTERRUPTED */
+    int (*should_stop)(void *user);    /* non-zero: start no new case, return SHIMMY_EINTERRUPTED;
+                                          called from every worker thread: must be thread-safe */
     void *stop_user;
 } shimmy_sweep_options;
 
@@ -493,7 +494,7 @@ int shimmy_gnuplot_commit(const char *script, int n, const char *const *tmp_path
                           const char *const *paths, shimmy_error *err);
 
 /* Write s into dst as a gnuplot single-quoted string ('' stands for a quote); SHIMMY_EINVAL
- * (dst empty) if it does not fit in size. */
+ * (dst empty) if it does not fit in size or holds a line break (it would end the command). */
 int shimmy_gnuplot_quote(char *dst, size_t size, const char *s);
 
 /* Print a double so that it reads back to the same value (%.17g, "nan" as given). */

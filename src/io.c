@@ -121,7 +121,7 @@ int shimmy_gnuplot_quote(char *dst, size_t size, const char *s)
     }
     dst[j++] = '\'';
     for (; *s; s++) {
-        if (j + (*s == '\'' ? 2 : 1) + 2 > size) {
+        if (*s == '\n' || *s == '\r' || j + (*s == '\'' ? 2 : 1) + 2 > size) {
             dst[0] = '\0';
             return SHIMMY_EINVAL;
         }

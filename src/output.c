@@ -9,6 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "shimmy.h"
+#include "summary_fields.h"
 
 static const char *const column_names[SHIMMY_NCOL] = {
     "t",         "x",          "y",         "gamma",     "beta_dot",
@@ -68,22 +69,8 @@ int shimmy_write_summary_json(const char *path, const shimmy_summary *s, const s
     cJSON *o = cJSON_CreateObject();
     if (!o)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
-    add_number(o, "spinup_time", s->spinup_time);
-    add_number(o, "max_abs_nx_g", s->max_abs_nx_g);
-    add_number(o, "t_max_nx", s->t_max_nx);
-    add_number(o, "max_abs_nx_after_spinup_g", s->max_abs_nx_after_spinup_g);
-    add_number(o, "max_abs_ny_g", s->max_abs_ny_g);
-    add_number(o, "t_max_ny", s->t_max_ny);
-    add_number(o, "max_abs_ny_after_spinup_g", s->max_abs_ny_after_spinup_g);
-    add_number(o, "max_abs_x", s->max_abs_x);
-    add_number(o, "max_abs_y", s->max_abs_y);
-    add_number(o, "max_abs_gamma", s->max_abs_gamma);
-    add_number(o, "beat_period_y", s->beat_period_y);
-    add_number(o, "energy_error", s->energy_error);
-    cJSON_AddNumberToObject(o, "rhs_evaluations", (double)s->rhs_evaluations);
-    cJSON_AddNumberToObject(o, "steps", (double)s->steps);
-    cJSON_AddNumberToObject(o, "jacobian_evaluations", (double)s->jacobian_evaluations);
-    cJSON_AddNumberToObject(o, "friction_evaluations", (double)s->friction_evaluations);
+    for (int i = 0; i < SUMMARY_NFIELDS; i++) /* counts are finite: numbers, never null */
+        add_number(o, summary_fields[i].name, summary_field_value(s, i));
     add_number(o, "wall_seconds", s->wall_seconds);
     if (cfg) {
         cJSON *run = cJSON_AddObjectToObject(o, "run");

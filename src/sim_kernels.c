@@ -1,6 +1,9 @@
 /* Serial vector, dense matrix and dense LU kernels for CVODE (sim_kernels.h). Each follows
  * the arithmetic of its SUNDIALS counterpart operation by operation: a run gives the same
- * numbers as with the library's kernels, only faster. */
+ * numbers as with the library's kernels, only faster. The fused operations follow what
+ * N_VLinearCombination and N_VScaleAddMulti do for a serial vector without fused ops
+ * enabled (N_VNew_Serial's default): N_VScale then one N_VLinearSum(c, X_k, 1, z, z) per
+ * vector. Operations not set here stay SUNDIALS's. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -55,12 +58,15 @@ static realtype kv_wrms_norm(N_Vector x, N_Vector w)
         sum += p * p;
     }
     sum /= (realtype)n;
-    return sum > 0.0 ? sqrt(sum) : 0.0;
+    /* as SUNRsqrt: a NaN stays NaN, so that CVODE rejects the step or the iterate */
+    return sum <= 0.0 ? 0.0 : sqrt(sum);
 }
 
-/* z = sum c_k X_k, accumulated in k order (z may be X_0) */
+/* z = sum c_k X_k, accumulated in k order (z may be X_0, not another X_k) */
 static int kv_linear_combination(int nv, realtype *c, N_Vector *X, N_Vector z)
 {
+    if (nv < 1)
+        return -1;
     sunindextype n = NV_LENGTH_S(z);
     realtype *zd = NV_DATA_S(z);
     for (sunindextype i = 0; i < n; i++) {
@@ -75,6 +81,8 @@ static int kv_linear_combination(int nv, realtype *c, N_Vector *X, N_Vector z)
 /* Z_k = a_k x + Y_k */
 static int kv_scale_add_multi(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
 {
+    if (nv < 1)
+        return -1;
     sunindextype n = NV_LENGTH_S(x);
     const realtype *xd = NV_DATA_S(x);
     for (int k = 0; k < nv; k++) {
@@ -103,7 +111,8 @@ static int km_copy(SUNMatrix A, SUNMatrix B)
     sunindextype n = SM_LDATA_D(A);
     const realtype *a = SM_DATA_D(A);
     realtype *b = SM_DATA_D(B);
-    if (SM_ROWS_D(A) != SM_ROWS_D(B) || SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
+    if (SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(A) != SM_ROWS_D(B) ||
+        SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
         return SUNMAT_ILL_INPUT;
     for (sunindextype i = 0; i < n; i++)
         b[i] = a[i];
@@ -176,7 +185,7 @@ static int lu_setup(SUNLinearSolver S, SUNMatrix A)
 {
     lu_content *c = S->content;
     sunindextype n = c->n;
-    if (SM_ROWS_D(A) != n || SM_COLUMNS_D(A) != n)
+    if (SUNMatGetID(A) != SUNMATRIX_DENSE || SM_ROWS_D(A) != n || SM_COLUMNS_D(A) != n)
         return c->last_flag = SUNLS_ILL_INPUT;
     realtype **col = SM_COLS_D(A);
     for (sunindextype k = 0; k < n; k++) {

@@ -22,6 +22,7 @@
 #endif
 
 #include "shimmy.h"
+#include "summary_fields.h"
 
 #define SWEEP_VALUE_MAX 64
 #define SWEEP_KEY_MAX 128
@@ -46,63 +47,29 @@ struct shimmy_sweep {
     size_t ncases;
 };
 
-/* Summary values in the journal and sweep.csv, in this order (not wall_seconds in sweep.csv:
+/* Summary fields in the journal and sweep.csv: summary_fields.h (not wall_seconds in sweep.csv:
  * it would break bit-identity). */
-static const struct {
-    const char *name;
-    size_t offset;
-} summary_doubles[] = {
-    {"spinup_time", offsetof(shimmy_summary, spinup_time)},
-    {"max_abs_nx_g", offsetof(shimmy_summary, max_abs_nx_g)},
-    {"t_max_nx", offsetof(shimmy_summary, t_max_nx)},
-    {"max_abs_nx_after_spinup_g", offsetof(shimmy_summary, max_abs_nx_after_spinup_g)},
-    {"max_abs_ny_g", offsetof(shimmy_summary, max_abs_ny_g)},
-    {"t_max_ny", offsetof(shimmy_summary, t_max_ny)},
-    {"max_abs_ny_after_spinup_g", offsetof(shimmy_summary, max_abs_ny_after_spinup_g)},
-    {"max_abs_x", offsetof(shimmy_summary, max_abs_x)},
-    {"max_abs_y", offsetof(shimmy_summary, max_abs_y)},
-    {"max_abs_gamma", offsetof(shimmy_summary, max_abs_gamma)},
-    {"beat_period_y", offsetof(shimmy_summary, beat_period_y)},
-    {"energy_error", offsetof(shimmy_summary, energy_error)},
-};
-enum { NDOUBLES = (int)(sizeof summary_doubles / sizeof summary_doubles[0]) };
-static const struct {
-    const char *name;
-    size_t offset;
-} summary_longs[] = {
-    {"rhs_evaluations", offsetof(shimmy_summary, rhs_evaluations)},
-    {"steps", offsetof(shimmy_summary, steps)},
-    {"jacobian_evaluations", offsetof(shimmy_summary, jacobian_evaluations)},
-    {"friction_evaluations", offsetof(shimmy_summary, friction_evaluations)},
-};
-enum { NLONGS = (int)(sizeof summary_longs / sizeof summary_longs[0]) };
-enum { NVALUES = NDOUBLES + NLONGS };
-
 static double *summary_double(shimmy_summary *s, int i)
 {
-    return (double *)((char *)s + summary_doubles[i].offset);
-}
-
-static double summary_double_get(const shimmy_summary *s, int i)
-{
-    return *(const double *)((const char *)s + summary_doubles[i].offset);
+    return (double *)((char *)s + summary_fields[i].offset);
 }
 
 static long *summary_long(shimmy_summary *s, int i)
 {
-    return (long *)((char *)s + summary_longs[i].offset);
+    return (long *)((char *)s + summary_fields[i].offset);
 }
 
 static long summary_long_get(const shimmy_summary *s, int i)
 {
-    return *(const long *)((const char *)s + summary_longs[i].offset);
+    return *(const long *)((const char *)s + summary_fields[i].offset);
 }
 
 static void summary_clear(shimmy_summary *s)
 {
     memset(s, 0, sizeof *s);
-    for (int i = 0; i < NDOUBLES; i++)
-        *summary_double(s, i) = NAN;
+    for (int i = 0; i < SUMMARY_NFIELDS; i++)
+        if (summary_fields[i].kind == SUMMARY_DOUBLE)
+            *summary_double(s, i) = NAN;
     s->wall_seconds = NAN;
 }
 
@@ -390,7 +357,9 @@ int shimmy_sweep_case_config(const shimmy_sweep *s, size_t index, shimmy_config 
                              shimmy_error *err)
 {
     if (index >= s->ncases)
-        return shimmy_error_set(err, SHIMMY_EINVAL, "sweep: case %zu of %zu", index, s->ncases);
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "sweep: case index %zu out of range (%zu cases)", index,
+                                s->ncases);
     *cfg = s->base;
     /* shimmy_config_set checks every intermediate state; a pair like (a, h) may be valid only
      * together, so apply what can be applied until nothing changes. */
@@ -418,7 +387,7 @@ int shimmy_sweep_case_config(const shimmy_sweep *s, size_t index, shimmy_config 
 /* ---------------------------------------------------------------------------------------- */
 /* Journals: DIR/journal.csv (rank 0) and DIR/journal.R.csv (rank R > 0). A header of lines
  * starting with '#' names the sweep; then one line per finished case:
- *   CHECKSUM index,status,12 hex floats,2 integers,wall_seconds,message\n
+ *   CHECKSUM index,status,the summary fields (%a or %ld),wall_seconds,message\n
  * CHECKSUM is FNV-1a 32 (8 hex digits) of the rest of the line: a torn line fails it.     */
 
 typedef struct {
@@ -458,10 +427,8 @@ static char *header_text(const shimmy_sweep *s)
     for (int i = 0; i < s->naxes; i++)
         tb_printf(&t, "# vary %s=%s\n", s->axis[i].key, s->axis[i].spec);
     tb_printf(&t, "# cases %zu\n# columns checksum index,status", s->ncases);
-    for (int i = 0; i < NDOUBLES; i++)
-        tb_printf(&t, ",%s", summary_doubles[i].name);
-    for (int i = 0; i < NLONGS; i++)
-        tb_printf(&t, ",%s", summary_longs[i].name);
+    for (int i = 0; i < SUMMARY_NFIELDS; i++)
+        tb_printf(&t, ",%s", summary_fields[i].name);
     tb_printf(&t, ",wall_seconds,message\n");
     if (t.bad) {
         free(t.p);
@@ -487,7 +454,7 @@ static int write_all(int fd, const char *p, size_t n)
 
 static void fsync_dir(const char *dir)
 {
-    int fd = open(dir, O_RDONLY);
+    int fd = open(dir, O_RDONLY | O_CLOEXEC);
     if (fd >= 0) {
         fsync(fd);
         close(fd);
@@ -504,7 +471,7 @@ static int journal_create(const shimmy_sweep *s, const char *dir, const char *pa
     size_t n = strlen(h);
     char tmp[SWEEP_PATH_MAX + 32];
     snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid());
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     int rc = SHIMMY_OK;
     if (fd < 0 || write_all(fd, h, n) != 0 || fsync(fd) != 0)
         rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot write: %s", tmp, strerror(errno));
@@ -526,10 +493,10 @@ static size_t journal_payload(char *buf, size_t n, size_t index, int status,
                               const shimmy_summary *sm, const char *message)
 {
     size_t w = (size_t)snprintf(buf, n, "%zu,%d", index, status);
-    for (int i = 0; i < NDOUBLES && w < n; i++)
-        w += (size_t)snprintf(buf + w, n - w, ",%a", summary_double_get(sm, i));
-    for (int i = 0; i < NLONGS && w < n; i++)
-        w += (size_t)snprintf(buf + w, n - w, ",%ld", summary_long_get(sm, i));
+    for (int i = 0; i < SUMMARY_NFIELDS && w < n; i++)
+        w += summary_fields[i].kind == SUMMARY_DOUBLE
+                 ? (size_t)snprintf(buf + w, n - w, ",%a", summary_field_value(sm, i))
+                 : (size_t)snprintf(buf + w, n - w, ",%ld", summary_long_get(sm, i));
     if (w < n)
         w += (size_t)snprintf(buf + w, n - w, ",%a,", sm->wall_seconds);
     for (const char *m = message ? message : ""; *m && w + 1 < n; m++)
@@ -554,15 +521,11 @@ static int journal_parse(const char *p, size_t ncases, size_t *index, case_resul
         return 0;
     p = end + 1;
     summary_clear(&r->summary);
-    for (int i = 0; i < NDOUBLES; i++) {
-        double x = strtod(p, &end);
-        if (end == p || *end != ',')
-            return 0;
-        *summary_double(&r->summary, i) = x;
-        p = end + 1;
-    }
-    for (int i = 0; i < NLONGS; i++) {
-        *summary_long(&r->summary, i) = strtol(p, &end, 10);
+    for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+        if (summary_fields[i].kind == SUMMARY_DOUBLE)
+            *summary_double(&r->summary, i) = strtod(p, &end);
+        else
+            *summary_long(&r->summary, i) = strtol(p, &end, 10);
         if (end == p || *end != ',')
             return 0;
         p = end + 1;
@@ -584,47 +547,33 @@ static int journal_parse(const char *p, size_t ncases, size_t *index, case_resul
 }
 
 /* Read one journal: check its header, take its cases into results (first record of a case
- * wins), count torn or corrupt lines; with `repair`, cut a torn tail so appends start clean. */
+ * wins), count torn or corrupt lines; with `repair`, cut a torn tail so appends start clean.
+ * Streamed line by line: a journal of millions of cases is never held whole. */
 static int journal_read(const shimmy_sweep *s, const char *path, int repair, case_result *results,
                         size_t *nfound, shimmy_sweep_report *rep, shimmy_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot read: %s", path, strerror(errno));
-    char *text = NULL;
-    size_t len = 0, cap = 0;
-    for (;;) {
-        if (len + 65536 > cap) {
-            cap = 2 * cap + 65536;
-            char *t = realloc(text, cap + 1);
-            if (!t) {
-                free(text);
-                fclose(f);
-                return shimmy_error_set(err, SHIMMY_ENOMEM, "%s: out of memory", path);
-            }
-            text = t;
-        }
-        size_t got = fread(text + len, 1, cap - len, f);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(text);
-        return shimmy_error_set(err, SHIMMY_EIO, "%s: read error", path);
-    }
-    text[len] = '\0';
     char *want = header_text(s);
-    if (!want) {
-        free(text);
+    if (!want)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "%s: out of memory", path);
-    }
     size_t hn = strlen(want);
-    if (len < hn || memcmp(text, want, hn) != 0) {
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        free(want);
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot read: %s", path, strerror(errno));
+    }
+    /* the header, and a little more to quote a differing line */
+    char *head = malloc(hn + 301);
+    size_t len = head ? fread(head, 1, hn + 300, f) : 0;
+    if (head)
+        head[len] = '\0';
+    int rc = SHIMMY_OK;
+    if (!head)
+        rc = shimmy_error_set(err, SHIMMY_ENOMEM, "%s: out of memory", path);
+    else if (ferror(f))
+        rc = shimmy_error_set(err, SHIMMY_EIO, "%s: read error", path);
+    else if (len < hn || memcmp(head, want, hn) != 0) {
         /* Say which header line differs: base, a vary spec or the case count. */
-        const char *a = text, *b = want;
+        const char *a = head, *b = want;
         int line = 1;
         while (*a && *b && *a == *b) {
             if (*a == '\n')
@@ -632,32 +581,32 @@ static int journal_read(const shimmy_sweep *s, const char *path, int repair, cas
             a++;
             b++;
         }
-        while (a > text && a[-1] != '\n')
+        while (a > head && a[-1] != '\n')
             a--;
         while (b > want && b[-1] != '\n')
             b--;
         int la = (int)strcspn(a, "\n"), lb = (int)strcspn(b, "\n");
-        int rc = shimmy_error_set(err, SHIMMY_ECONFIG,
-                                  "%s belongs to another sweep: header line %d is '%.*s', this "
-                                  "sweep has '%.*s' (same CONFIG file content and --vary specs, "
-                                  "in the same order, are needed to resume; else use another --out)",
-                                  path, line, la > 300 ? 300 : la, a, lb > 300 ? 300 : lb, b);
-        free(want);
-        free(text);
-        return rc;
-    }
+        rc = shimmy_error_set(err, SHIMMY_ECONFIG,
+                              "%s belongs to another sweep: header line %d is '%.*s', this "
+                              "sweep has '%.*s' (same CONFIG file content and --vary specs, "
+                              "in the same order, are needed to resume; else use another --out)",
+                              path, line, la > 300 ? 300 : la, a, lb > 300 ? 300 : lb, b);
+    } else if (fseeko(f, (off_t)hn, SEEK_SET) != 0)
+        rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot seek: %s", path, strerror(errno));
+    free(head);
     free(want);
-    size_t pos = hn, good_end = hn;
-    while (pos < len) {
-        char *nl = memchr(text + pos, '\n', len - pos);
-        if (!nl) { /* torn last line: killed mid-write */
+    char *line = NULL;
+    size_t line_cap = 0;
+    off_t pos = (off_t)hn, good_end = (off_t)hn;
+    ssize_t got;
+    while (rc == SHIMMY_OK && (got = getline(&line, &line_cap, f)) > 0) {
+        size_t n = (size_t)got;
+        pos += (off_t)n;
+        if (line[n - 1] != '\n') { /* torn last line: killed mid-write */
             rep->dropped_lines++;
             break;
         }
-        *nl = '\0';
-        char *line = text + pos;
-        size_t n = (size_t)(nl - line);
-        pos = (size_t)(nl - text) + 1;
+        line[--n] = '\0';
         unsigned sum = 0;
         size_t index;
         case_result r;
@@ -675,14 +624,17 @@ static int journal_read(const shimmy_sweep *s, const char *path, int repair, cas
             (*nfound)++;
         }
     }
-    free(text);
-    if (repair && good_end < len) {
+    free(line);
+    if (rc == SHIMMY_OK && ferror(f))
+        rc = shimmy_error_set(err, SHIMMY_EIO, "%s: read error", path);
+    fclose(f);
+    if (rc == SHIMMY_OK && repair && good_end < pos) {
         /* keep corrupt lines in the middle (ignored), but cut what follows the last good one */
-        if (truncate(path, (off_t)good_end) != 0)
-            return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot cut torn tail: %s", path,
-                                    strerror(errno));
+        if (truncate(path, good_end) != 0)
+            rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot cut torn tail: %s", path,
+                                  strerror(errno));
     }
-    return SHIMMY_OK;
+    return rc;
 }
 
 /* Read every journal of dir into results. `any` tells whether there was one. */
@@ -774,10 +726,8 @@ static int write_csv(const shimmy_sweep *s, const char *dir, const case_result *
         fputc(',', f);
         csv_cell(f, s->axis[a].key);
     }
-    for (int i = 0; i < NDOUBLES; i++)
-        fprintf(f, ",%s", summary_doubles[i].name);
-    for (int i = 0; i < NLONGS; i++)
-        fprintf(f, ",%s", summary_longs[i].name);
+    for (int i = 0; i < SUMMARY_NFIELDS; i++)
+        fprintf(f, ",%s", summary_fields[i].name);
     fputs(",status\n", f);
     for (size_t c = 0; c < s->ncases; c++) {
         const case_result *r = &res[c];
@@ -787,15 +737,14 @@ static int write_csv(const shimmy_sweep *s, const char *dir, const case_result *
             csv_cell(f, shimmy_sweep_case_value(s, c, a));
         }
         int ok = r->status == SHIMMY_OK;
-        for (int i = 0; i < NDOUBLES; i++) {
-            fputc(',', f);
-            shimmy_fprint_double(f, ok ? summary_double_get(&r->summary, i) : NAN);
-        }
-        for (int i = 0; i < NLONGS; i++) {
-            if (ok)
-                fprintf(f, ",%ld", summary_long_get(&r->summary, i));
-            else
+        for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+            if (!ok)
                 fputs(",nan", f);
+            else if (summary_fields[i].kind == SUMMARY_DOUBLE) {
+                fputc(',', f);
+                shimmy_fprint_double(f, summary_field_value(&r->summary, i));
+            } else
+                fprintf(f, ",%ld", summary_long_get(&r->summary, i));
         }
         if (ok)
             fputs(",ok\n", f);
@@ -811,9 +760,6 @@ static int write_csv(const shimmy_sweep *s, const char *dir, const case_result *
     return shimmy_file_commit(f, tmp, path, err);
 }
 
-/* gnuplot-safe quoting of a path in single quotes. */
-static int gp_path_ok(const char *p) { return !strchr(p, '\'') && !strchr(p, '\n'); }
-
 static void tb_value(text_buf *t, double x)
 {
     if (isfinite(x))
@@ -822,19 +768,10 @@ static void tb_value(text_buf *t, double x)
         tb_printf(t, " nan");
 }
 
-static const char *value_name(int i)
-{
-    return i < NDOUBLES ? summary_doubles[i].name : summary_longs[i - NDOUBLES].name;
-}
-
 /* Value i of a case, NaN for a failed case. */
 static double result_value(const case_result *r, int i)
 {
-    if (r->status != SHIMMY_OK)
-        return NAN;
-    if (i < NDOUBLES)
-        return summary_double_get(&r->summary, i);
-    return (double)summary_long_get(&r->summary, i - NDOUBLES);
+    return r->status == SHIMMY_OK ? summary_field_value(&r->summary, i) : NAN;
 }
 
 /* Range of panel i: an explicit one for a constant value (gnuplot warns on an empty range),
@@ -891,12 +828,12 @@ static int write_plots(const shimmy_sweep *s, const char *dir, const case_result
 {
     if (s->naxes < 1 || s->naxes > 2)
         return SHIMMY_OK;
-    if (!gp_path_ok(dir))
-        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: a quote in the directory name; no plots",
-                                dir);
-    char png[SWEEP_PATH_MAX], tmp[SWEEP_PATH_MAX + 32];
+    char png[SWEEP_PATH_MAX], tmp[SWEEP_PATH_MAX + 32], qtmp[2 * sizeof tmp + 2];
     snprintf(png, sizeof png, "%s/%s", dir, s->naxes == 1 ? "sweep.png" : "sweep_map.png");
     snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
+    if (strpbrk(dir, "\n\r") || shimmy_gnuplot_quote(qtmp, sizeof qtmp, tmp) != SHIMMY_OK)
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "%s: a line break in the directory name; no plots", dir);
     int as_coordinate[2] = {0, 0};
     for (int a = 0; a < s->naxes; a++)
         as_coordinate[a] = s->axis[a].numeric && (s->naxes == 1 || evenly_spaced(&s->axis[a]));
@@ -907,33 +844,30 @@ static int write_plots(const shimmy_sweep *s, const char *dir, const case_result
             int k = case_digit(s, c, a);
             tb_value(&t, as_coordinate[a] ? s->axis[a].value[k] : (double)k);
         }
-        for (int i = 0; i < NVALUES; i++)
+        for (int i = 0; i < SUMMARY_NFIELDS; i++)
             tb_value(&t, result_value(&res[c], i));
         tb_printf(&t, "\n");
     }
     tb_printf(&t, "EOD\n");
-    int first = s->naxes + 1, rows = (NVALUES + 3) / 4;
+    int first = s->naxes + 1, rows = (SUMMARY_NFIELDS + 3) / 4;
     /* tic labels where the values cannot be coordinates (text, or uneven for a map) */
     for (int a = 0; a < s->naxes; a++)
         if (!as_coordinate[a]) {
-            tb_printf(&t, "set %ctics (", a == 0 ? 'x' : 'y');
+            tb_printf(&t, "set %ctics noenhanced (", a == 0 ? 'x' : 'y');
             for (int k = 0; k < s->axis[a].count; k++) {
-                char label[SWEEP_VALUE_MAX];
-                snprintf(label, sizeof label, "%s", s->axis[a].text[k]);
-                for (char *q = label; *q; q++)
-                    if (*q == '\'' || *q == '\\')
-                        *q = ' ';
-                tb_printf(&t, "%s'%s' %d", k ? ", " : "", label, k);
+                char label[2 * SWEEP_VALUE_MAX + 2];
+                shimmy_gnuplot_quote(label, sizeof label, s->axis[a].text[k]);
+                tb_printf(&t, "%s%s %d", k ? ", " : "", label, k);
             }
             tb_printf(&t, ")\n");
         }
     if (s->naxes == 1) {
-        tb_printf(&t, "set terminal pngcairo size 1600,%d font ',9'\nset output '%s'\n",
-                  300 * rows, tmp);
+        tb_printf(&t, "set terminal pngcairo size 1600,%d font ',9'\nset output %s\n",
+                  300 * rows, qtmp);
         tb_printf(&t, "set multiplot layout %d,4 title 'sweep over %s' noenhanced\nset grid\n",
                   rows, s->axis[0].key);
-        for (int i = 0; i < NVALUES; i++) {
-            const char *name = value_name(i);
+        for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+            const char *name = summary_fields[i].name;
             tb_printf(&t, "set title '%s' noenhanced\nset xlabel '%s' noenhanced\n", name,
                       s->axis[0].key);
             if (plot_range(&t, s, res, i, 'y'))
@@ -941,8 +875,8 @@ static int write_plots(const shimmy_sweep *s, const char *dir, const case_result
                           first + i);
         }
     } else {
-        tb_printf(&t, "set terminal pngcairo size 1800,%d font ',9'\nset output '%s'\n",
-                  370 * rows, tmp);
+        tb_printf(&t, "set terminal pngcairo size 1800,%d font ',9'\nset output %s\n",
+                  370 * rows, qtmp);
         tb_printf(&t, "set multiplot layout %d,4 title 'sweep over %s and %s' noenhanced\n",
                   rows, s->axis[0].key, s->axis[1].key);
         /* a filled box per case (a missing value leaves its box empty, the grid stays) */
@@ -956,8 +890,8 @@ static int write_plots(const shimmy_sweep *s, const char *dir, const case_result
                       hi + half[a]);
         }
         tb_printf(&t, "set palette rgb 33,13,10\n");
-        for (int i = 0; i < NVALUES; i++) {
-            const char *name = value_name(i);
+        for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+            const char *name = summary_fields[i].name;
             tb_printf(&t, "set title '%s' noenhanced\nset xlabel '%s' noenhanced\n"
                           "set ylabel '%s' noenhanced\n",
                       name, s->axis[0].key, s->axis[1].key);
@@ -974,13 +908,9 @@ static int write_plots(const shimmy_sweep *s, const char *dir, const case_result
         free(t.p);
         return shimmy_error_set(err, SHIMMY_ENOMEM, "sweep plots: out of memory");
     }
-    int rc = shimmy_gnuplot(t.p, err);
+    const char *tmps[1] = {tmp}, *pngs[1] = {png};
+    int rc = shimmy_gnuplot_commit(t.p, 1, tmps, pngs, err);
     free(t.p);
-    if (rc == SHIMMY_OK && rename(tmp, png) != 0)
-        rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", png, tmp,
-                              strerror(errno));
-    if (rc != SHIMMY_OK)
-        remove(tmp);
     return rc;
 }
 
@@ -1086,7 +1016,8 @@ static int run_cases(const shimmy_sweep *s, const size_t *todo, size_t ntodo, in
                      size_t *ran, int *interrupted, shimmy_error *err)
 {
     shimmy_sweep_case_fn fn = opt->run_case ? opt->run_case : default_case;
-    int jobs = opt->jobs > 0 ? opt->jobs : omp_get_num_procs();
+    /* default: OMP_NUM_THREADS if set (K MPI ranks on one node), else every core */
+    int jobs = opt->jobs > 0 ? opt->jobs : omp_get_max_threads();
     volatile int stopped = 0;
     int io_failed = 0;
     size_t done = done_at_start, nran = 0;
@@ -1094,8 +1025,10 @@ static int run_cases(const shimmy_sweep *s, const size_t *todo, size_t ntodo, in
     const shimmy_friction **law = calloc(ntodo + 1, sizeof *law);
     law_entry *cache = malloc(LAWS_MAX * sizeof *cache);
     int ncache = 0;
-    if (!law)
+    if (!law) {
+        free(cache);
         return shimmy_error_set(err, SHIMMY_ENOMEM, "sweep: out of memory");
+    }
     if (cache)
         laws_prepare(s, todo, ntodo, law, cache, &ncache);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(jobs)
@@ -1263,7 +1196,7 @@ int shimmy_sweep_run(const shimmy_sweep *s, const char *dir, const shimmy_sweep_
         /* one sweep at a time in dir: a second one would cut the first's journal */
         char lpath[SWEEP_PATH_MAX];
         snprintf(lpath, sizeof lpath, "%s/.sweep.lock", dir);
-        if (rc == SHIMMY_OK && (lockfd = open(lpath, O_RDWR | O_CREAT, 0666)) < 0)
+        if (rc == SHIMMY_OK && (lockfd = open(lpath, O_RDWR | O_CREAT | O_CLOEXEC, 0666)) < 0)
             rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot open: %s", lpath, strerror(errno));
         if (rc == SHIMMY_OK && flock(lockfd, LOCK_EX | LOCK_NB) != 0)
             rc = shimmy_error_set(err, SHIMMY_EIO,
@@ -1306,7 +1239,7 @@ int shimmy_sweep_run(const shimmy_sweep *s, const char *dir, const shimmy_sweep_
             rc = shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", dir);
         if (rc == SHIMMY_OK && access(jpath, F_OK) != 0)
             rc = journal_create(s, dir, jpath, err);
-        if (rc == SHIMMY_OK && (fd = open(jpath, O_WRONLY | O_APPEND)) < 0)
+        if (rc == SHIMMY_OK && (fd = open(jpath, O_WRONLY | O_APPEND | O_CLOEXEC)) < 0)
             rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot open for appending: %s", jpath,
                                   strerror(errno));
     }

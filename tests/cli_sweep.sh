@@ -81,6 +81,14 @@ check '[ "$(awk -F, "NR > 1 { w = \$2 * \$3 / (150 * 9.80665); d = \$5 - w; if (
 "$BIN" sweep "$CFG" --vary run.speed=40,90 --out "$T/one" >/dev/null 2>"$T/err" || bad "1-D: $(cat "$T/err")"
 check '[ -s "$T/one/sweep.png" ]' "1-D sweep: line plots"
 
+# --- a text-valued key (tic labels) in a directory whose name has a quote: the map is drawn ----
+Q="$T/it's"
+"$BIN" sweep "$CFG" --vary contact.method=table,pade --vary run.speed=40,70 --out "$Q" \
+    >/dev/null 2>"$T/err" || bad "text axis, quoted dir: $(cat "$T/err")"
+check '[ -s "$Q/sweep_map.png" ] && [ "$(grep -c ",ok$" "$Q/sweep.csv")" -eq 4 ]' \
+    "text axis in a quoted directory: map and 4 rows ($(ls "$Q" | tr '\n' ' '))"
+check '[ -z "$(find "$T" -name "*.tmp")" ]' "temp files left: $(find "$T" -name "*.tmp")"
+
 # --- SIGKILL in the middle, then --resume -------------------------------------------------------
 V2="--vary contact.rolling_h=0:12:12 --vary contact.f1=0.3:0.9:5"
 N2=60

@@ -386,6 +386,22 @@ static void test_runs(void)
     CHECK(rep.dropped_lines == 1 && rep.run == 1, "one line dropped (%zu), one case rerun (%zu)",
           rep.dropped_lines, rep.run);
     CHECK(same_file(c1, c4), "same sweep.csv after the repair");
+
+    /* a tail of NUL bytes (a crash before the data reached the disk): cut, nothing rerun */
+    struct stat st0, st1;
+    CHECK(stat(jp, &st0) == 0, "journal %s", jp);
+    f = fopen(jp, "ab");
+    fwrite("\0\0\0\0\0\0\0\0\0\0\0\0", 1, 12, f);
+    fclose(f);
+    remove(c4);
+    CHECK(run(s, d4, 2, 1, &fo, NULL, NULL, &rep, &err) == SHIMMY_OK, "resume NUL tail: %s",
+          err.message);
+    CHECK(rep.dropped_lines == 2 && rep.run == 0,
+          "the corrupt line kept and the NUL tail dropped (%zu), nothing rerun (%zu)",
+          rep.dropped_lines, rep.run);
+    CHECK(stat(jp, &st1) == 0 && st1.st_size == st0.st_size, "NUL tail cut: %lld -> %lld bytes",
+          (long long)st0.st_size, (long long)st1.st_size);
+    CHECK(same_file(c1, c4), "same sweep.csv after the NUL tail");
     shimmy_sweep_free(s);
 }
 
