@@ -21,6 +21,8 @@ static const char *const pressure_names[] = {"uniform", "hertz", "power", NULL};
 static const char *const method_names[] = {"exact", "table", "pade", "ellipsoid", NULL};
 static const char *const load_names[] = {"constant", "ramp", "table", NULL};
 
+static void resolve_damping(shimmy_gear *g);
+
 /* ---------------------------------------------------------------------------------------- */
 /* [contact]                                                                                */
 
@@ -624,8 +626,10 @@ int shimmy_config_load_string(const char *text, const char *name, int need, shim
             status = sec->finish(sec, cfg, seen, err);
     }
     free(ctx);
-    if (status == SHIMMY_OK)
+    if (status == SHIMMY_OK) {
+        resolve_damping(&cfg->gear);
         status = shimmy_config_check(cfg, need, err);
+    }
     return status;
 }
 
@@ -762,6 +766,7 @@ int shimmy_config_set(shimmy_config *cfg, const char *assignment, shimmy_error *
     }
     int need = SHIMMY_NEED_CONTACT | (trial.has_gear ? SHIMMY_NEED_GEAR : 0) |
                (trial.has_run ? SHIMMY_NEED_RUN : 0) | (trial.has_tyre ? SHIMMY_NEED_TYRE : 0);
+    resolve_damping(&trial.gear); /* a fraction of critical follows stiffness and inertia */
     int rc = shimmy_config_check(&trial, need, err);
     if (rc != SHIMMY_OK) {
         char inner[SHIMMY_MESSAGE_MAX];
@@ -839,9 +844,8 @@ static void resolve_damping(shimmy_gear *g)
     if (!isnan(g->zeta_g) && Jg > 0) g->kdg = 2 * g->zeta_g * sqrt(g->cg * Jg);
 }
 
-int shimmy_config_check(const shimmy_config *cfg_in, int need, shimmy_error *err)
+int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err)
 {
-    shimmy_config *cfg = (shimmy_config *)cfg_in; /* only derived damping is written */
     const char *f = cfg->source;
     const shimmy_contact_config *c = &cfg->contact;
     if (need & SHIMMY_NEED_CONTACT) {
@@ -868,8 +872,7 @@ int shimmy_config_check(const shimmy_config *cfg_in, int need, shimmy_error *err
                                             names[j], tabs[j]->x[i]);
     }
     if ((need & SHIMMY_NEED_GEAR) && cfg->has_gear) {
-        shimmy_gear *g = &cfg->gear;
-        resolve_damping(g);
+        const shimmy_gear *g = &cfg->gear;
         /* M(q) at gamma = 0 (MODEL.md 3): its (x, y, gamma, beta) block must be positive definite. */
         double ca = cos(g->alpha), sa = sin(g->alpha), tc = g->tv * ca;
         double Jg = g->m * tc * tc + g->Jx0 * sa * sa + g->Jz0 * ca * ca - 2 * g->Jx0z0 * sa * ca;
