@@ -343,8 +343,7 @@ int cmd_contact(int argc, char **argv)
     shimmy_config cfg;
     shimmy_error err = {0};
     /* a configuration that cannot be read or is wrong is bad input either way: exit 2 */
-    if (cli_load_config(config, SHIMMY_NEED_CONTACT, sets, nsets, &cfg, &err) != SHIMMY_OK ||
-        shimmy_config_check(&cfg, SHIMMY_NEED_CONTACT, &err) != SHIMMY_OK) {
+    if (cli_load_config(config, SHIMMY_NEED_CONTACT, sets, nsets, &cfg, &err) != SHIMMY_OK) {
         cli_fail(CMD, &err);
         return 2;
     }

@@ -82,9 +82,7 @@ int cmd_simulate(int argc, char **argv)
     shimmy_error err = {0};
     int need = SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN;
     int status = cli_load_config(config, need, sets, nsets, &cfg, &err);
-    free(sets);
-    if (!status)
-        status = shimmy_config_check(&cfg, need, &err);
+    free(sets); /* loading and every override already ran shimmy_config_check */
     if (status)
         return cli_fail(cmd, &err);
     status = shimmy_mkdir_p(out, &err);

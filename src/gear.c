@@ -103,13 +103,16 @@ void gear_contact_kinematics(const gear_model *g, double V, const double q[NQ],
     k->vcx = gear_slip(g, V, qd);
     k->vcy = qd[Y] + g->e * qd[G];
     double c = cos(k->psi), s = sin(k->psi);
+    k->cos_psi = c;
+    k->sin_psi = s;
     k->v1 = c * k->vcx + s * k->vcy;
     k->v2 = -s * k->vcx + c * k->vcy;
 }
 
-void gear_load_from_spot(double psi, const shimmy_contact_load *spot_load, gear_load *load)
+void gear_load_from_spot(const gear_kinematics *k, const shimmy_contact_load *spot_load,
+                         gear_load *load)
 {
-    double c = cos(psi), s = sin(psi);
+    const double c = k->cos_psi, s = k->sin_psi;
     load->Fx = c * spot_load->F1 - s * spot_load->F2;
     load->Fy = s * spot_load->F1 + c * spot_load->F2;
     load->Mz = spot_load->Mz;

@@ -24,6 +24,7 @@ typedef struct {
 /* Contact kinematics of one state (MODEL.md section 3, paper eq. 9 linear in q). */
 typedef struct {
     double psi;      /* heading of the wheel, gamma cos alpha */
+    double cos_psi, sin_psi; /* its rotation, kept: the loads turn back by the same angle */
     double vcx, vcy; /* contact-centre velocity relative to the runway, aircraft frame */
     double v1, v2;   /* the same in the spot frame (turned by -psi) */
     double omega;    /* spin about the vertical, gammadot cos alpha */
@@ -57,7 +58,8 @@ void gear_contact_kinematics(const gear_model *g, double V, const double q[SHIMM
                              const double qd[SHIMMY_NQ], gear_kinematics *k);
 
 /* Turn spot-frame resultants by +psi into the aircraft frame. */
-void gear_load_from_spot(double psi, const shimmy_contact_load *spot_load, gear_load *load);
+void gear_load_from_spot(const gear_kinematics *k, const shimmy_contact_load *spot_load,
+                         gear_load *load);
 
 /* Generalised forces of the contact loads: virtual work on the kinematics above. */
 void gear_generalized_forces(const gear_model *g, const gear_load *load, double Q[SHIMMY_NQ]);

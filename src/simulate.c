@@ -52,7 +52,7 @@ int sim_eval(sim_data *sd, double t, const double *s, gear_kinematics *k, gear_l
     memcpy(sd->last_s, s, sizeof sd->last_s);
     sd->last_spot_load = sl;
     sd->last_valid = 1;
-    gear_load_from_spot(k->psi, &sl, load);
+    gear_load_from_spot(k, &sl, load);
     gear_generalized_forces(&sd->gear, load, Q);
     return gear_accelerations(&sd->gear, q, qd, Q, qdd);
 }
@@ -135,7 +135,7 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_ST
             shimmy_spot_at(sd->contact, t, &sd->spot);
         gear_contact_kinematics(g, sd->V, q, qd, &k);
         sl = sd->last_spot_load;
-        gear_load_from_spot(k.psi, &sl, &load);
+        gear_load_from_spot(&k, &sl, &load);
         double Q[NQ];
         gear_generalized_forces(g, &load, Q);
         if (gear_accelerations(g, q, qd, Q, qdd) != 0)
@@ -148,7 +148,7 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_ST
     double JL[3][3];
     friction_jacobian(sd, &k, &sl, JL);
 
-    double c = cos(k.psi), sn = sin(k.psi);
+    double c = k.cos_psi, sn = k.sin_psi;
     /* d(v1, v2, omega)/d s_j and dpsi/d s_j for the columns that matter */
     int cols[5] = {G, NQ + X, NQ + Y, NQ + G, NQ + B};
     for (int n = 0; n < 5; n++) {
@@ -353,6 +353,16 @@ static size_t zigzag(const double *v, size_t n, double thr, size_t *idx)
     return nturn;
 }
 
+/* Smallest and largest of v[0..n-1], n >= 1. */
+static void value_range(const double *v, size_t n, double *lo, double *hi)
+{
+    *lo = *hi = v[0];
+    for (size_t i = 1; i < n; i++) {
+        *lo = fmin(*lo, v[i]);
+        *hi = fmax(*hi, v[i]);
+    }
+}
+
 /* Slow envelope period of y: the swings of y larger than 5 % of its range give half-cycle
  * amplitudes; the turning points of that envelope, with a hysteresis of a quarter of its
  * range, give the period as twice their mean spacing. NaN with fewer than two turns or an
@@ -361,11 +371,8 @@ double sim_beat_period(const double *t, const double *y, size_t n)
 {
     if (n < 5)
         return NAN;
-    double lo = y[0], hi = y[0];
-    for (size_t i = 1; i < n; i++) {
-        lo = fmin(lo, y[i]);
-        hi = fmax(hi, y[i]);
-    }
+    double lo, hi;
+    value_range(y, n, &lo, &hi);
     if (!(hi > lo))
         return NAN;
     size_t *ext = malloc(n * sizeof *ext), *turn = malloc(n * sizeof *turn);
@@ -381,11 +388,8 @@ double sim_beat_period(const double *t, const double *y, size_t n)
     }
     if (na < 5)
         goto out;
-    double alo = av[0], ahi = av[0];
-    for (size_t i = 1; i < na; i++) {
-        alo = fmin(alo, av[i]);
-        ahi = fmax(ahi, av[i]);
-    }
+    double alo, ahi;
+    value_range(av, na, &alo, &ahi);
     if (!(ahi - alo > 0.2 * ahi))
         goto out;
     size_t nt = zigzag(av, na, 0.25 * (ahi - alo), turn);

@@ -1117,22 +1117,29 @@ static void mpi_rank(const shimmy_sweep_options *opt, int *rank, int *size)
 #endif
 }
 
+#ifdef SHIMMY_HAVE_MPI
+/* Status and message of rank `root` to every rank. */
+static int mpi_bcast_status(int root, int rc, shimmy_error *err)
+{
+    struct {
+        int rc;
+        char msg[SHIMMY_MESSAGE_MAX];
+    } b;
+    b.rc = rc;
+    snprintf(b.msg, sizeof b.msg, "%s", rc != SHIMMY_OK && err ? err->message : "");
+    MPI_Bcast(&b, (int)sizeof b, MPI_BYTE, root, MPI_COMM_WORLD);
+    if (b.rc != SHIMMY_OK)
+        shimmy_error_set(err, b.rc, "%s", b.msg);
+    return b.rc;
+}
+#endif
+
 /* Rank 0's status and message to every rank (no-op without MPI). */
 static int mpi_share_status(const shimmy_sweep_options *opt, int rc, shimmy_error *err)
 {
 #ifdef SHIMMY_HAVE_MPI
-    if (opt->mpi) {
-        struct {
-            int rc;
-            char msg[SHIMMY_MESSAGE_MAX];
-        } b;
-        b.rc = rc;
-        snprintf(b.msg, sizeof b.msg, "%s", rc != SHIMMY_OK && err ? err->message : "");
-        MPI_Bcast(&b, (int)sizeof b, MPI_BYTE, 0, MPI_COMM_WORLD);
-        if (b.rc != SHIMMY_OK)
-            shimmy_error_set(err, b.rc, "%s", b.msg);
-        return b.rc;
-    }
+    if (opt->mpi)
+        return mpi_bcast_status(0, rc, err);
 #endif
     return rc;
 }
@@ -1148,15 +1155,7 @@ static int mpi_worst_status(const shimmy_sweep_options *opt, int rc, shimmy_erro
         MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
         if (first == 1 << 30)
             return SHIMMY_OK;
-        struct {
-            int rc;
-            char msg[SHIMMY_MESSAGE_MAX];
-        } b;
-        b.rc = rc;
-        snprintf(b.msg, sizeof b.msg, "%s", rc != SHIMMY_OK && err ? err->message : "");
-        MPI_Bcast(&b, (int)sizeof b, MPI_BYTE, first, MPI_COMM_WORLD);
-        shimmy_error_set(err, b.rc, "%s", b.msg);
-        return b.rc;
+        return mpi_bcast_status(first, rc, err);
     }
 #endif
     return rc;

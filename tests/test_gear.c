@@ -102,7 +102,7 @@ int main(void)
         shimmy_contact_load sl = {urand(-6000, 6000), urand(-5000, 5000), urand(-200, 200), 1e4,
                                   urand(-80, 0)};
         gear_load load;
-        gear_load_from_spot(psi, &sl, &load);
+        gear_load_from_spot(&k, &sl, &load);
         double Fx = cos(psi) * sl.F1 - sin(psi) * sl.F2, Fy = sin(psi) * sl.F1 + cos(psi) * sl.F2;
         CHECK_NEAR(load.Fx, Fx, 1e-9, "Fx");
         CHECK_NEAR(load.Fy, Fy, 1e-9, "Fy");

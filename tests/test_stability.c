@@ -333,7 +333,7 @@ static void nl_rhs(nl_model *m, const double *z, double *dz)
     spot.N = m->N;
     gear_load load;
     double Q[SHIMMY_NQ];
-    gear_load_from_spot(k.psi, &spot, &load);
+    gear_load_from_spot(&k, &spot, &load);
     gear_generalized_forces(&m->g, &load, Q);
     for (int i = 0; i < SHIMMY_NQ; i++)
         dz[i] = qd[i];
