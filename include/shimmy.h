@@ -144,6 +144,16 @@ shimmy_friction_method shimmy_friction_get_method(const shimmy_friction *frictio
 void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *spot, double v1,
                           double v2, double omega, shimmy_contact_load *out);
 
+/* Resultants of n kinematics at once: row i is (v1[i s0], v2[i s1], omega[i s2]) with the
+ * strides s = stride[0..2] counted in doubles (0 repeats one value); out[i] gets its resultants,
+ * equal to the bit to shimmy_friction_eval's. The spot is checked against the law (its pressure
+ * exponent, for the table its b/a in the prepared range) and every row must be finite:
+ * SHIMMY_EINVAL names the first row that is not (out is filled up to it). */
+int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spot *spot, size_t n,
+                               const double *v1, const double *v2, const double *omega,
+                               const ptrdiff_t stride[3], shimmy_contact_load *out,
+                               shimmy_error *err);
+
 /* One-shot exact resultants (no preparation kept); for tests and tools. */
 int shimmy_contact_exact(const shimmy_spot *spot, double v1, double v2, double omega,
                          shimmy_contact_load *out, shimmy_error *err);

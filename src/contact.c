@@ -237,3 +237,35 @@ void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *sp
     contact_load_from_moments(spot, m, out);
     regularise(spot, v1, v2, omega, out);
 }
+
+int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spot *spot, size_t n,
+                               const double *v1, const double *v2, const double *omega,
+                               const ptrdiff_t stride[3], shimmy_contact_load *out,
+                               shimmy_error *err)
+{
+    int status = shimmy_spot_check(spot, err);
+    if (status)
+        return status;
+    if (spot->exponent != friction->p)
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "spot: pressure exponent %g: the %s law was prepared for %g",
+                                spot->exponent, method_names[friction->method], friction->p);
+    const double aspect = spot->b / spot->a;
+    /* the table is only exact inside the aspects it was built for: no silent clamp here */
+    if (friction->method == SHIMMY_FRICTION_TABLE &&
+        !(aspect >= friction->aspect_min && aspect <= friction->aspect_max))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "spot: b/a = %g: the table law was prepared for b/a in [%g, %g]",
+                                aspect, friction->aspect_min, friction->aspect_max);
+    for (size_t i = 0; i < n; i++) {
+        const double x = v1[(ptrdiff_t)i * stride[0]], y = v2[(ptrdiff_t)i * stride[1]],
+                     w = omega[(ptrdiff_t)i * stride[2]];
+        if (!isfinite(x) || !isfinite(y) || !isfinite(w))
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "kinematics %zu: (v1, v2, omega) = (%g, %g, %g): expected "
+                                    "finite values",
+                                    i, x, y, w);
+        shimmy_friction_eval(friction, spot, x, y, w, &out[i]);
+    }
+    return SHIMMY_OK;
+}

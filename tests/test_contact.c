@@ -323,12 +323,83 @@ static void test_dispatch(void)
     }
 }
 
+/* The array call equals element calls to the bit, with strides 0 (a repeated value), 1 and 3;
+ * a non-finite row, a wrong pressure or an aspect outside the table are refused by name. */
+static void test_array(void)
+{
+    const shimmy_friction_method methods[] = {SHIMMY_FRICTION_EXACT, SHIMMY_FRICTION_TABLE,
+                                              SHIMMY_FRICTION_PADE, SHIMMY_FRICTION_ELLIPSOID};
+    shimmy_spot s = base_spot();
+    s.delta = 0.01;
+    enum { N = 40 };
+    double v[3 * N], w0 = 2.5;
+    for (int i = 0; i < 3 * N; i++)
+        v[i] = urand() * 4.0 - 2.0;
+    v[0] = v[1] = v[2] = 0.0; /* at rest */
+    for (int k = 0; k < 4; k++) {
+        shimmy_friction *fr = NULL;
+        shimmy_error err = {0};
+        const double asp = s.b / s.a;
+        if (shimmy_friction_make(methods[k], &s, asp, asp, &fr, &err)) {
+            CHECK(0, "make: %s", err.message);
+            continue;
+        }
+        shimmy_contact_load out[N];
+        const ptrdiff_t rows[3] = {3, 3, 3}, spun[3] = {3, 3, 0};
+        CHECK(shimmy_friction_eval_array(fr, &s, N, v, v + 1, v + 2, rows, out, &err) == 0,
+              "array: %s", err.message);
+        int same = 1;
+        for (int i = 0; i < N; i++) {
+            shimmy_contact_load L;
+            shimmy_friction_eval(fr, &s, v[3 * i], v[3 * i + 1], v[3 * i + 2], &L);
+            same &= !memcmp(&L, &out[i], sizeof L);
+        }
+        CHECK(same, "%s: array == element calls", shimmy_friction_method_name(methods[k]));
+        CHECK(shimmy_friction_eval_array(fr, &s, N, v, v + 1, &w0, spun, out, &err) == 0,
+              "stride 0: %s", err.message);
+        same = 1;
+        for (int i = 0; i < N; i++) {
+            shimmy_contact_load L;
+            shimmy_friction_eval(fr, &s, v[3 * i], v[3 * i + 1], w0, &L);
+            same &= !memcmp(&L, &out[i], sizeof L);
+        }
+        CHECK(same, "stride 0 == element calls");
+        double bad[3 * N];
+        memcpy(bad, v, sizeof bad);
+        bad[3 * 17 + 1] = NAN;
+        CHECK(shimmy_friction_eval_array(fr, &s, N, bad, bad + 1, bad + 2, rows, out, &err) ==
+                      SHIMMY_EINVAL &&
+                  strstr(err.message, "kinematics 17:"),
+              "NaN row named: %s", err.message);
+        shimmy_spot other = s;
+        other.pressure = SHIMMY_PRESSURE_UNIFORM;
+        other.exponent = 0.0;
+        CHECK(shimmy_friction_eval_array(fr, &other, N, v, v + 1, v + 2, rows, out, &err) ==
+                      SHIMMY_EINVAL && strstr(err.message, "prepared for 0.5"),
+              "pressure mismatch: %s", err.message);
+        other = s;
+        other.b = 0.5 * s.a;
+        const int st = shimmy_friction_eval_array(fr, &other, N, v, v + 1, v + 2, rows, out, &err);
+        if (methods[k] == SHIMMY_FRICTION_TABLE)
+            CHECK(st == SHIMMY_EINVAL && strstr(err.message, "b/a = 0.5"), "aspect: %s",
+                  err.message);
+        else
+            CHECK(st == SHIMMY_OK, "other aspect with %s", shimmy_friction_method_name(methods[k]));
+        other = s;
+        other.N = -1.0;
+        CHECK(shimmy_friction_eval_array(fr, &other, 1, v, v, v, rows, out, &err) == SHIMMY_EINVAL,
+              "bad spot refused");
+        shimmy_friction_delete(fr);
+    }
+}
+
 int main(void)
 {
     test_names();
     test_spot_check();
     test_prepared();
     test_dispatch();
+    test_array();
     test_regularisation();
     test_invariants(100000);
     return check_report("test_contact");

@@ -1,0 +1,277 @@
+"""pyshimmy.simulate and pyshimmy.Simulation: the touchdown of docs/model.md §3, in one call
+or step by step (docs/simulation.md)."""
+import os
+import threading
+
+import numpy as np
+
+from ._core import ShimmyError, check, ffi, interruptible, lib, new_error
+from .config import Config
+
+__all__ = ["simulate", "Result", "Model", "Simulation", "COLUMNS", "SUMMARY_KEYS"]
+
+COLUMNS = tuple(ffi.string(lib.shimmy_column_name(i)).decode() for i in range(lib.SHIMMY_NCOL))
+SUMMARY_KEYS = tuple(name for name, _ in ffi.typeof("shimmy_summary").fields)
+STATE = ("x", "y", "gamma", "beta", "x_dot", "y_dot", "gamma_dot", "beta_dot")
+
+
+def as_config(config, overrides):
+    """A Config from None (RG-1), a path or a Config (copied), with overrides applied."""
+    cfg = config.copy() if isinstance(config, Config) else Config(config)
+    if overrides:
+        cfg.update(overrides)
+    return cfg
+
+
+def summary_dict(s):
+    """A shimmy_summary as {key: value}, the keys of summary.json; NaN where undefined."""
+    return {k: getattr(s, k) for k in SUMMARY_KEYS}
+
+
+class Result:
+    """A touchdown: `data` (rows x columns, a view of the library's rows, no copy), every
+    column by name (`r["n_y"]`, `r.n_y`, `r.t`), `summary` (the dict of summary.json's
+    numbers) and `config`. `to_pandas()` gives a DataFrame; `write(dir)` the CLI's files."""
+
+    def __init__(self, config, series, summary):
+        self.config = config
+        self._series, self._summary = series, summary
+        rows = series.rows
+        # the rows stay the library's: freed when the last array viewing them is gone
+        owner = ffi.gc(series.data, lambda _p, ts=series: lib.shimmy_timeseries_free(ts))
+        buf = ffi.buffer(owner, rows * lib.SHIMMY_NCOL * 8)
+        self.data = np.frombuffer(buf, dtype=np.float64).reshape(rows, lib.SHIMMY_NCOL)
+        self.data.flags.writeable = False
+        self.summary = summary_dict(summary)
+        self.columns = COLUMNS
+
+    def __getitem__(self, name):
+        try:
+            return self.data[:, COLUMNS.index(name)]
+        except ValueError:
+            raise KeyError("no column %r: expected one of %s" % (name, ", ".join(COLUMNS))) from None
+
+    def __getattr__(self, name):
+        if name in COLUMNS:
+            return self[name]
+        raise AttributeError(name)
+
+    def __dir__(self):
+        return list(super().__dir__()) + list(COLUMNS)
+
+    @property
+    def spinup_time(self):
+        """When the wheel spun up, s (NaN: not within t_end)."""
+        return self.summary["spinup_time"]
+
+    def to_pandas(self):
+        """The time series as a pandas DataFrame (pandas must be installed)."""
+        import pandas
+        return pandas.DataFrame(self.data, columns=list(COLUMNS))
+
+    def write(self, directory, plots=True, command=None):
+        """What `shimmy simulate --out directory` writes: timeseries.csv, summary.json and
+        (plots) touchdown.png, accelerations.png."""
+        d = os.fsencode(directory)
+        err = new_error()
+        check(lib.shimmy_mkdir_p(d, err), err)
+        csv = os.path.join(d, b"timeseries.csv")
+        check(lib.shimmy_write_timeseries_csv(csv, self._series, err), err)
+        cmd = command.encode() if command is not None else ffi.NULL
+        check(lib.shimmy_write_summary_json(os.path.join(d, b"summary.json"), self._summary,
+                                            self.config._cfg, cmd, err), err)
+        if plots:
+            check(lib.shimmy_write_touchdown_plots(d, csv, self.spinup_time,
+                                                   self.config.source.encode(), err), err)
+
+    def __repr__(self):
+        return "Result(%d rows, spin-up %.6g s)" % (self.data.shape[0], self.spinup_time)
+
+
+def simulate(config=None, overrides=None, **kw):
+    """One touchdown: the time series and the summary of `shimmy simulate`, to the bit.
+
+    config: None (RG-1), an INI path or a Config. Overrides as a dict {"contact.f1": 0.8} or
+    keywords (contact_f1=0.8, or f1=0.8 for a key of one section), applied as one batch.
+    Releases the GIL while it runs; Ctrl-C stops it (KeyboardInterrupt)."""
+    cfg = as_config(config, dict(overrides or {}, **kw))
+    cfg.require("contact", "gear", "run")
+    series = ffi.new("shimmy_timeseries *")
+    summary = ffi.new("shimmy_summary *")
+    opts = ffi.new("shimmy_sim_options *")
+    opts.series = series
+    err = new_error()
+    with interruptible():
+        if threading.current_thread() is threading.main_thread():
+            opts.progress = ffi.addressof(lib, "pyshimmy_progress_stop")
+        status = lib.shimmy_simulate(cfg._cfg, opts, summary, err)
+    if status != lib.SHIMMY_OK:
+        lib.shimmy_timeseries_free(series)
+        check(status, err)
+    return Result(cfg, series, summary)
+
+
+class Model:
+    """The read-only part of simulations: a configuration, the gear's constants and the
+    prepared friction law (made for every load an input may set). Share it among
+    Simulations, also in threads."""
+
+    def __init__(self, config=None, overrides=None, **kw):
+        self.config = as_config(config, dict(overrides or {}, **kw))
+        self.config.require("contact", "gear", "run")
+        out = ffi.new("shimmy_model **")
+        err = new_error()
+        check(lib.shimmy_model_make(self.config._cfg, out, err), err)
+        self._model = ffi.gc(out[0], lib.shimmy_model_delete)
+
+
+class Simulation:
+    """A touchdown you step: advance to a time, read the state and outputs, set the speed V
+    and the normal load N between steps, save and restore. Made at the touchdown state.
+
+        sim = Simulation("gear.ini")
+        while sim.t < 1.0:
+            sim.N = my_strut_load(sim.t, sim.state)   # an input from the current time on
+            sim.advance(sim.t + 1e-3)
+    """
+
+    def __init__(self, model=None, overrides=None, **kw):
+        self.model = model if isinstance(model, Model) else Model(model, overrides, **kw)
+        out = ffi.new("shimmy_sim **")
+        err = new_error()
+        check(lib.shimmy_sim_make(self.model._model, out, err), err)
+        self._sim = ffi.gc(out[0], lib.shimmy_sim_delete)
+        self._err = err
+        self._lock = threading.Lock()  # one call at a time: a simulation is one state
+
+    def _call(self, fn, *args):
+        with self._lock:
+            status = fn(self._sim, *args, self._err)
+            if status != lib.SHIMMY_OK:
+                raise _error(status, self._err)
+
+    def reset(self):
+        """Back to the touchdown state of the configuration's [run] (t = 0)."""
+        self._call(lib.shimmy_sim_reset)
+
+    def reset_state(self, t, state):
+        """Back to a given state at time t: (x, y, gamma, beta, x_dot, y_dot, gamma_dot,
+        beta_dot) (m, rad, m/s, rad/s)."""
+        s = np.ascontiguousarray(state, dtype=np.float64)
+        if s.shape != (lib.SHIMMY_NSTATE,):
+            raise ValueError("state: expected %d values %s, got shape %s"
+                             % (lib.SHIMMY_NSTATE, STATE, s.shape))
+        self._call(lib.shimmy_sim_reset_state, float(t), ffi.from_buffer("double[]", s))
+
+    def advance(self, t_stop, sample_step=None):
+        """Integrate to t_stop (the integrator stops exactly there). With sample_step: returns
+        the outputs (rows of COLUMNS) at every multiple of it in (t, t_stop) and at t_stop,
+        interpolated (they do not change the trajectory)."""
+        t_stop = float(t_stop)
+        if sample_step is None:
+            self._call(lib.shimmy_sim_advance, t_stop, ffi.NULL)
+            return None
+        step = float(sample_step)
+        if not step > 0:
+            raise ValueError("sample_step = %r: expected a step > 0 s" % (sample_step,))
+        span = t_stop - self.t
+        if not np.isfinite(span) or span / step > 1e8:
+            raise ValueError("advance to %r with samples every %r s: expected at most 1e8 "
+                             "samples" % (t_stop, step))
+        rows = np.empty((max(int(span / step), 0) + 2, lib.SHIMMY_NCOL))
+        samples = ffi.new("pyshimmy_samples *")
+        samples.rows = ffi.cast("double *", ffi.from_buffer(rows))
+        samples.max = rows.shape[0]
+        sampling = ffi.new("shimmy_sampling *")
+        sampling.step, sampling.sample, sampling.user = step, ffi.addressof(lib, "pyshimmy_collect"), samples
+        self._call(lib.shimmy_sim_advance, t_stop, sampling)
+        if samples.status != lib.SHIMMY_OK:
+            raise ShimmyError(samples.status, "samples of advance: more than %d" % samples.max)
+        return rows[:samples.n]
+
+    def step(self, t_limit=np.inf):
+        """One internal step of the integrator, not past t_limit."""
+        self._call(lib.shimmy_sim_step, float(t_limit))
+
+    @property
+    def t(self):
+        """Current time, s."""
+        return lib.shimmy_sim_time(self._sim)
+
+    @property
+    def state(self):
+        """(x, y, gamma, beta, x_dot, y_dot, gamma_dot, beta_dot) now, a new array."""
+        s = np.empty(lib.SHIMMY_NSTATE)
+        lib.shimmy_sim_state(self._sim, ffi.from_buffer("double[]", s))
+        return s
+
+    def outputs(self):
+        """Every column of COLUMNS now, as {name: value}."""
+        row = np.empty(lib.SHIMMY_NCOL)
+        self._call(lib.shimmy_sim_outputs, ffi.from_buffer("double[]", row))
+        return dict(zip(COLUMNS, row.tolist()))
+
+    def output(self, name):
+        """One column now by its name ("n_y", "F_x", ...)."""
+        v = ffi.new("double *")
+        self._call(lib.shimmy_sim_output, name.encode(), v)
+        return v[0]
+
+    @property
+    def spinup_time(self):
+        """When the wheel spun up, NaN if not yet."""
+        return lib.shimmy_sim_spinup_time(self._sim)
+
+    @property
+    def V(self):
+        """Aircraft speed, m/s; setting it restarts the integrator at the current time."""
+        return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_SPEED)
+
+    @V.setter
+    def V(self, value):
+        self._call(lib.shimmy_sim_set_input, lib.SHIMMY_INPUT_SPEED, float(value))
+
+    @property
+    def N(self):
+        """Normal load, N (the load law's value now unless set); set None to go back to the
+        load law."""
+        return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_NORMAL_LOAD)
+
+    @N.setter
+    def N(self, value):
+        v = float("nan") if value is None else float(value)
+        if value is not None and not np.isfinite(v):
+            raise ValueError("N = %r: expected a finite load >= 0 N, or None for the load law"
+                             % (value,))
+        self._call(lib.shimmy_sim_set_input, lib.SHIMMY_INPUT_NORMAL_LOAD, v)
+
+    @property
+    def counters(self):
+        """Work since the last reset: steps, rhs, Jacobian and friction evaluations."""
+        c = ffi.new("shimmy_sim_counters *")
+        lib.shimmy_sim_get_counters(self._sim, c)
+        return {k: getattr(c, k) for k, _ in ffi.typeof("shimmy_sim_counters").fields}
+
+    def save(self):
+        """The complete state as bytes (restore continues bit-identically)."""
+        with self._lock:
+            size = lib.shimmy_sim_state_size(self._sim)
+            buf = ffi.new("char[]", size)
+            written = ffi.new("size_t *")
+            status = lib.shimmy_sim_save(self._sim, buf, size, written, self._err)
+            if status != lib.SHIMMY_OK:
+                raise _error(status, self._err)
+            return ffi.buffer(buf, written[0])[:]
+
+    def restore(self, saved):
+        """Go back to a state from save() (of this or an equal configuration)."""
+        data = bytes(saved)
+        self._call(lib.shimmy_sim_restore, ffi.from_buffer(data), len(data))
+
+    def __repr__(self):
+        return "Simulation(t=%.6g s, %s)" % (self.t, self.model.config.source)
+
+
+def _error(status, err):
+    from ._core import error_from
+    return error_from(status, err)
