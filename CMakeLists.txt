@@ -152,6 +152,10 @@ foreach(src ${SHIMMY_BENCH})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/bench)
   target_link_libraries(${name} PRIVATE shimmy)
 endforeach()
+# The C side of bench/bench_python.py: linked to libshimmy.so, the library pyshimmy loads.
+add_executable(friction_loop ${CMAKE_SOURCE_DIR}/bench/friction_loop.c)
+target_include_directories(friction_loop PRIVATE ${CMAKE_SOURCE_DIR}/bench)
+target_link_libraries(friction_loop PRIVATE shimmy_shared)
 
 # ---- Install: cmake --install BUILD --prefix P ---------------------------------------------
 install(TARGETS shimmy_shared shimmy EXPORT shimmyTargets

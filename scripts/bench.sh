@@ -16,3 +16,8 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)" --target shimmy_cli >/dev/null
 echo; echo "== main job (bench/main_job.sh, the build of scripts/main.sh)"
 bash bench/main_job.sh build
+# the Python package against the C loop: its own -O3 build (build-python), installed into .venv
+bash scripts/python.sh
+cmake --build build-python --target friction_loop >/dev/null
+echo; echo "== bench_python (bench/bench_python.py, pyshimmy against the C loop, build-python)"
+.venv/bin/python bench/bench_python.py build-python/friction_loop

@@ -12,3 +12,8 @@ fi
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null
 cmake --build "$dir" -j"$(nproc)" >/dev/null
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
+# The Python package against the library and CLI it installs (not under the sanitizers:
+# the interpreter is not built with them).
+if [ "${1:-}" != "--sanitize" ]; then
+  bash scripts/python.sh --test
+fi

@@ -55,8 +55,8 @@ def keys():
 
 def resolve_key(name):
     """"section.key", "section_key" or a bare "key" found in one section only."""
-    if name in _BY_NAME:
-        return name
+    if name in _BY_NAME or "." in name:
+        return name  # an unknown "section.key" gets the library's own message
     section, _, rest = name.partition("_")
     if rest and "%s.%s" % (section, rest) in _BY_NAME:
         return "%s.%s" % (section, rest)
@@ -168,9 +168,9 @@ class Config:
 
     def __getitem__(self, name):
         name = resolve_key(name)
-        key = _BY_NAME[name]
+        key = _BY_NAME.get(name)
         err = new_error()
-        if key.type == "table" or key.type == "choice":
+        if key is None or key.type == "table" or key.type == "choice":
             buf = ffi.new("char[]", 8192)
             check(lib.shimmy_config_get(self._cfg, name.encode(), buf, 8192, err), err)
             text = ffi.string(buf).decode()
