@@ -24,7 +24,6 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 import pyshimmy  # noqa: E402
-from pyshimmy._core import ffi, lib, new_error  # noqa: E402  (for the reused-output figure)
 
 SEED = 20261215
 N = 10**6
@@ -81,20 +80,6 @@ def best_time(f, repeats):
     return best
 
 
-def reused_output_call(spot, method, a, b, c, out):
-    """The call Spot.resultants makes, into an output array made once: what is left of
-    Python's cost without the fresh (n, 5) array each call allocates and the kernel zeroes."""
-    law, err = spot.law(method), new_error()
-    args = (law, spot._spot, a.size, ffi.from_buffer("double[]", a),
-            ffi.from_buffer("double[]", b), ffi.from_buffer("double[]", c), [1, 1, 1],
-            ffi.cast("shimmy_contact_load *", ffi.from_buffer(out)), err)
-
-    def call():
-        if lib.shimmy_friction_eval_array(*args) != lib.SHIMMY_OK:
-            sys.exit("bench_python: %s" % ffi.string(err.message).decode())
-    return call
-
-
 def same_bits(x, y):
     return x.shape == y.shape and np.array_equal(x.view(np.uint64), y.view(np.uint64))
 
@@ -144,15 +129,17 @@ def main():
                      py_ns / loop_ns))
             goals[method] = (1e9 / py_ns, py_ns / loop_ns)
             out = np.empty((n, 5))
-            call = reused_output_call(spot, method, a, b, c, out)
-            call()
-            reused.append("%s %.1f" % (method, 1e9 * best_time(call, REPEATS) / n))
+            spot.resultants(a, b, c, method, out=out)
+            t_out = best_time(lambda: spot.resultants(a, b, c, method, out=out), REPEATS)
+            reused.append("%s %.1f" % (method, 1e9 * t_out / n))
+            if method == "table":
+                goals["table out"] = (n / t_out, 1e9 * t_out / n / loop_ns)
             ok = ok and same_bits(out, c_out)
 
         print()
-        print("The same C call from Python into an output array made once (not the API: "
-              "pyshimmy's cffi lib), ns/eval: %s. The rest of the Python figure is the fresh "
-              "(n, 5) array each Spot.resultants call returns." % ", ".join(reused))
+        print("Spot.resultants(..., out=buf) into an output array made once, ns/eval: %s. "
+              "The rest of the Python figure above is the fresh (n, 5) array each call "
+              "returns." % ", ".join(reused))
 
         # the cost of a call: 100 rows, each call timed alone, best of many
         n = N_SMALL
@@ -164,10 +151,13 @@ def main():
         print("Small arrays, table, %d rows a call, best of %d calls: C array call %.2f us, "
               "Python %.2f us a call (%.1f us of it the Python side)"
               % (n, CALLS_SMALL, c_us, 1e6 * t, 1e6 * t - c_us))
-    rate, ratio = goals["table"]
-    print("table: Python %.3g evaluations/s (goal >= %.0e): %s; Python / C loop %.2f "
-          "(goal <= %.1f): %s" % (rate, GOAL_RATE, "met" if rate >= GOAL_RATE else "NOT met",
-                                  ratio, GOAL_RATIO, "met" if ratio <= GOAL_RATIO else "NOT met"))
+    for what in ("table", "table out"):
+        rate, ratio = goals[what]
+        print("%s: Python %.3g evaluations/s (goal >= %.0e): %s; Python / C loop %.2f "
+              "(goal <= %.1f): %s" % ("table, a new array" if what == "table" else
+                                      "table, out=", rate, GOAL_RATE,
+                                      "met" if rate >= GOAL_RATE else "NOT met", ratio,
+                                      GOAL_RATIO, "met" if ratio <= GOAL_RATIO else "NOT met"))
     print("Python's resultants equal the C loop's to the bit: %s" % ("yes" if ok else "NO"))
     return 0 if ok else 1
 

@@ -30,18 +30,23 @@ _AT = re.compile(r"^(?P<file>.+?):(?P<line>\d+): ")
 _SECTION_KEY = re.compile(r"\[(?P<section>[a-z]+)\] (?:unknown key '|key ')?(?P<key>[A-Za-z0-9_]+)")
 _OVERRIDE = re.compile(r"^override '(?P<section>[a-z]+)\.(?P<key>[A-Za-z0-9_]+)=")
 _DOTTED = re.compile(r"^(?P<section>[a-z]+)\.(?P<key>[A-Za-z0-9_]+)\b")
+_MISSING = re.compile(r"^(?P<file>.+?): missing section \[")
 
 
 class ConfigError(ShimmyError, ValueError):
-    """A configuration file or override is wrong. Beside the message: `file` and `line` where
-    the file is at fault (None for an override), and `key` ("section.key", None when the
-    message is about no single key, e.g. an unknown section)."""
+    """A configuration file or override is wrong. Beside the message: `file` where a file is
+    at fault and `line` where a line of it is (None for an override), and `key`
+    ("section.key", None when the message is about no single key, e.g. a missing section)."""
 
     def __init__(self, status, message):
         super().__init__(status, message)
         self.file = self.line = self.key = None
         m = _AT.match(message)
         rest = message
+        missing = _MISSING.match(message)
+        if missing:
+            self.file = missing.group("file")
+            return
         if m and not message.startswith("override '"):
             self.file, self.line = m.group("file"), int(m.group("line"))
             rest = message[m.end():]
@@ -62,9 +67,6 @@ def error_from(status, err):
         message = ffi.string(lib.shimmy_status_string(status)).decode()
     if status == lib.SHIMMY_ECONFIG:
         return ConfigError(status, message)
-    if status == lib.SHIMMY_EINVAL:
-        e = ShimmyError(status, message)
-        return e
     return ShimmyError(status, message)
 
 

@@ -103,14 +103,16 @@ def pyshimmy_sweep_progress(user, done, total, done_at_start):
         p.update(done, total)
 
 
-def sweep(config, vary, out=None, *, overrides=None, jobs=0, resume=False, plots=False,
-          progress=True):
+def sweep(config=None, vary=None, out=None, *, overrides=None, jobs=0, resume=False,
+          plots=False, progress=True):
     """A parameter study over touchdowns, `shimmy sweep`: the product of the varied keys'
     values, run in parallel (jobs OpenMP threads; 0: all cores), each case journalled in
     `out` as it ends so that resume=True finishes an interrupted sweep (the CLI and Python
     resume each other's). vary: {"contact.f1": "0.3:0.9:7", "run.speed": [50, 70]} or
     ["contact.f1=0.3:0.9:7", ...]. out=None: a temporary directory, removed after.
     Returns a SweepResult; Ctrl-C stops it (finished cases stay journalled)."""
+    if not vary:
+        raise TypeError("sweep: vary is missing: expected {\"section.key\": SPEC, ...}")
     cfg = as_config(config, overrides)
     cfg.require("contact", "gear", "run")
     err = new_error()

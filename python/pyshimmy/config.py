@@ -58,8 +58,8 @@ def resolve_key(name):
     if name in _BY_NAME or "." in name:
         return name  # an unknown "section.key" gets the library's own message
     section, _, rest = name.partition("_")
-    if rest and "%s.%s" % (section, rest) in _BY_NAME:
-        return "%s.%s" % (section, rest)
+    if rest and section in _NEEDS:
+        return "%s.%s" % (section, rest)  # unknown: the library says so, as for --set
     found = [k.name for k in _KEYS if k.key == name]
     if len(found) == 1:
         return found[0]
@@ -114,6 +114,7 @@ class Config:
             with open(path, "rb") as f:
                 self._text = f.read()
             self._path = path
+        self._has_contact = self._contact_given()
 
     @classmethod
     def from_string(cls, text, name="<string>"):
@@ -124,7 +125,18 @@ class Config:
         err = new_error()
         check(lib.shimmy_config_load_string(text.encode(), name.encode(), 0, self._cfg, err), err)
         self._text, self._path = text.encode(), None
+        self._has_contact = self._contact_given()
         return self
+
+    def _contact_given(self):
+        """Whether the text has [contact]: shimmy_config has no flag for it, so read it
+        again requiring it and look for the library's "missing section" message."""
+        scratch, err = ffi.new("shimmy_config *"), new_error()
+        name = self._cfg.source
+        if lib.shimmy_config_load_string(self._text, name, lib.SHIMMY_NEED_CONTACT, scratch,
+                                         err) == lib.SHIMMY_OK:
+            return True
+        return ffi.string(err.message) != ffi.string(name) + b": missing section [contact]"
 
     @classmethod
     def rg1(cls):
@@ -136,6 +148,7 @@ class Config:
         other = Config.__new__(Config)
         other._cfg = ffi.new("shimmy_config *", self._cfg[0])
         other._sets, other._text, other._path = list(self._sets), self._text, self._path
+        other._has_contact = self._has_contact
         return other
 
     @property
@@ -144,11 +157,19 @@ class Config:
         return _text(self._cfg.source)
 
     @property
+    def name(self):
+        """What the CLI calls it: the path it was read from, "RG-1" for the built-in gear,
+        else the name given to from_string."""
+        if self._path is not None:
+            return self._path
+        return "RG-1" if self._text == ffi.string(lib.shimmy_config_rg1_text()) else self.source
+
+    @property
     def sections(self):
         """The sections it has, of contact, gear, run, tyre."""
         c = self._cfg
-        return tuple(s for s, has in (("contact", True), ("gear", c.has_gear), ("run", c.has_run),
-                                      ("tyre", c.has_tyre)) if has)
+        return tuple(s for s, has in (("contact", self._has_contact), ("gear", c.has_gear),
+                                      ("run", c.has_run), ("tyre", c.has_tyre)) if has)
 
     @property
     def fingerprint(self):
@@ -156,9 +177,11 @@ class Config:
         return int(lib.shimmy_config_fingerprint(self._cfg))
 
     def require(self, *sections):
-        """Raise ConfigError, as the CLI does, when one of these sections is missing."""
-        for s in sections:
-            if s not in self.sections:
+        """Raise ConfigError, as the CLI does, when one of these sections is missing (the
+        first in file order) or the rules across their keys fail."""
+        have = self.sections
+        for s in _NEEDS:
+            if s in sections and s not in have:
                 raise ConfigError(lib.SHIMMY_ECONFIG, "%s: missing section [%s]" % (self.source, s))
         err = new_error()
         need = 0

@@ -36,6 +36,7 @@ class Resultants:
 
     @property
     def shape(self):
+        """The broadcast shape of the kinematics."""
         return self.array.shape[:-1]
 
     def __iter__(self):
@@ -117,6 +118,23 @@ class Spot:
     exponent = property(lambda self: self._spot.exponent, doc="p of sigma0 ~ (1-s^2)^p")
     pressure = property(lambda self: PRESSURES[self._spot.pressure], doc="pressure profile")
 
+    def replace(self, **fields):
+        """A new Spot with some of a, b, f1, f2, N, h, pressure, exponent, delta changed
+        (the others as here): Spot.from_config().replace(delta=0) is the spot without
+        regularisation."""
+        known = ("a", "b", "f1", "f2", "N", "h", "pressure", "exponent", "delta")
+        unknown = set(fields) - set(known)
+        if unknown:
+            raise TypeError("replace: no field %s: expected some of %s"
+                            % (", ".join(sorted(unknown)), ", ".join(known)))
+        values = {k: getattr(self, k) for k in known}
+        if "pressure" in fields and "exponent" not in fields:
+            values["exponent"] = None
+        values.update(fields)
+        other = Spot(**values)
+        other.default_method = self.default_method
+        return other
+
     def law(self, method=None):
         """The prepared friction law of `method` for this spot's shape (made once, kept)."""
         method = method or self.default_method
@@ -131,17 +149,24 @@ class Spot:
             self._laws[method] = ffi.gc(out[0], lib.shimmy_friction_delete)
         return self._laws[method]
 
-    def resultants(self, v1, v2, omega, method=None):
+    def resultants(self, v1, v2, omega, method=None, out=None):
         """Resultants for kinematics (v1, v2) of the contact centre (m/s, spot frame) and
         spin omega (rad/s): any array shapes that broadcast together. Method: "exact",
         "table", "pade" or "ellipsoid" (default: the configuration's, else "table").
-        A non-finite input raises ShimmyError naming its (flat) index."""
+        out: a C-contiguous float64 array of shape (broadcast shape + (5,)) to fill instead
+        of a new one (saves allocating in loops). A non-finite input raises ShimmyError
+        naming its (flat) index."""
         law = self.law(method)
         shape = np.broadcast_shapes(np.shape(v1), np.shape(v2), np.shape(omega))
         a, sa = _input(v1, shape, "v1")
         b, sb = _input(v2, shape, "v2")
         c, sc = _input(omega, shape, "omega")
-        out = np.empty(shape + (5,))
+        if out is None:
+            out = np.empty(shape + (5,))
+        elif not (isinstance(out, np.ndarray) and out.dtype == np.float64 and
+                  out.shape == shape + (5,) and out.flags.c_contiguous and out.flags.writeable):
+            raise ValueError("out: expected a writeable C-contiguous float64 array of shape %s"
+                             % (shape + (5,),))
         n = out.size // 5
         if n:
             err = new_error()
@@ -159,10 +184,8 @@ class Spot:
         t = np.linspace(0.0, np.pi, int(n))[:, None]
         p = np.linspace(-np.pi, np.pi, 2 * int(n))[None, :]
         v1, v2, aw = np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t) + 0 * p
-        sharp = Spot.__new__(Spot)
-        sharp._spot = ffi.new("shimmy_spot *", self._spot[0])
-        sharp._spot.delta = 0.0
-        sharp._laws, sharp.default_method = self._laws, self.default_method  # same shape
+        sharp = self.replace(delta=0.0)
+        sharp._laws = self._laws  # the same shape: the same prepared laws
         r = sharp.resultants(v1, v2, aw / self.a, method)
         return LimitSurface(v1, v2, aw / self.a, r.F1, r.F2, r.Mz)
 

@@ -80,9 +80,10 @@ class Result:
         cmd = command.encode() if command is not None else ffi.NULL
         check(lib.shimmy_write_summary_json(os.path.join(d, b"summary.json"), self._summary,
                                             self.config._cfg, cmd, err), err)
-        if plots:
-            check(lib.shimmy_write_touchdown_plots(d, csv, self.spinup_time,
-                                                   self.config.source.encode(), err), err)
+        if plots:  # titled as the CLI titles them
+            title = "Touchdown of %s, %s friction" % (self.config.name, self.config["contact.method"])
+            check(lib.shimmy_write_touchdown_plots(d, csv, self.spinup_time, title.encode(),
+                                                   err), err)
 
     def __repr__(self):
         return "Result(%d rows, spin-up %.6g s)" % (self.data.shape[0], self.spinup_time)
@@ -136,7 +137,13 @@ class Simulation:
     """
 
     def __init__(self, model=None, overrides=None, **kw):
-        self.model = model if isinstance(model, Model) else Model(model, overrides, **kw)
+        if isinstance(model, Model):
+            if overrides or kw:
+                raise TypeError("Simulation(model, ...): a Model is read-only, give the "
+                                "overrides to Model(config, ...) instead")
+            self.model = model
+        else:
+            self.model = Model(model, overrides, **kw)
         out = ffi.new("shimmy_sim **")
         err = new_error()
         check(lib.shimmy_sim_make(self.model._model, out, err), err)
@@ -174,17 +181,21 @@ class Simulation:
         step = float(sample_step)
         if not step > 0:
             raise ValueError("sample_step = %r: expected a step > 0 s" % (sample_step,))
-        span = t_stop - self.t
-        if not np.isfinite(span) or span / step > 1e8:
-            raise ValueError("advance to %r with samples every %r s: expected at most 1e8 "
-                             "samples" % (t_stop, step))
-        rows = np.empty((max(int(span / step), 0) + 2, lib.SHIMMY_NCOL))
-        samples = ffi.new("pyshimmy_samples *")
-        samples.rows = ffi.cast("double *", ffi.from_buffer(rows))
-        samples.max = rows.shape[0]
-        sampling = ffi.new("shimmy_sampling *")
-        sampling.step, sampling.sample, sampling.user = step, ffi.addressof(lib, "pyshimmy_collect"), samples
-        self._call(lib.shimmy_sim_advance, t_stop, sampling)
+        with self._lock:  # the time the rows are counted from is the one advanced from
+            span = t_stop - lib.shimmy_sim_time(self._sim)
+            if not np.isfinite(span) or span / step > 1e8:
+                raise ValueError("advance to %r with samples every %r s: expected at most 1e8 "
+                                 "samples" % (t_stop, step))
+            rows = np.empty((max(int(span / step), 0) + 2, lib.SHIMMY_NCOL))
+            samples = ffi.new("pyshimmy_samples *")
+            samples.rows = ffi.cast("double *", ffi.from_buffer(rows))
+            samples.max = rows.shape[0]
+            sampling = ffi.new("shimmy_sampling *")
+            sampling.step, sampling.user = step, samples
+            sampling.sample = ffi.addressof(lib, "pyshimmy_collect")
+            status = lib.shimmy_sim_advance(self._sim, t_stop, sampling, self._err)
+            if status != lib.SHIMMY_OK:
+                raise _error(status, self._err)
         if samples.status != lib.SHIMMY_OK:
             raise ShimmyError(samples.status, "samples of advance: more than %d" % samples.max)
         return rows[:samples.n]
@@ -196,13 +207,15 @@ class Simulation:
     @property
     def t(self):
         """Current time, s."""
-        return lib.shimmy_sim_time(self._sim)
+        with self._lock:
+            return lib.shimmy_sim_time(self._sim)
 
     @property
     def state(self):
         """(x, y, gamma, beta, x_dot, y_dot, gamma_dot, beta_dot) now, a new array."""
         s = np.empty(lib.SHIMMY_NSTATE)
-        lib.shimmy_sim_state(self._sim, ffi.from_buffer("double[]", s))
+        with self._lock:
+            lib.shimmy_sim_state(self._sim, ffi.from_buffer("double[]", s))
         return s
 
     def outputs(self):
@@ -220,12 +233,14 @@ class Simulation:
     @property
     def spinup_time(self):
         """When the wheel spun up, NaN if not yet."""
-        return lib.shimmy_sim_spinup_time(self._sim)
+        with self._lock:
+            return lib.shimmy_sim_spinup_time(self._sim)
 
     @property
     def V(self):
         """Aircraft speed, m/s; setting it restarts the integrator at the current time."""
-        return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_SPEED)
+        with self._lock:
+            return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_SPEED)
 
     @V.setter
     def V(self, value):
@@ -235,7 +250,8 @@ class Simulation:
     def N(self):
         """Normal load, N (the load law's value now unless set); set None to go back to the
         load law."""
-        return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_NORMAL_LOAD)
+        with self._lock:
+            return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_NORMAL_LOAD)
 
     @N.setter
     def N(self, value):
@@ -249,7 +265,8 @@ class Simulation:
     def counters(self):
         """Work since the last reset: steps, rhs, Jacobian and friction evaluations."""
         c = ffi.new("shimmy_sim_counters *")
-        lib.shimmy_sim_get_counters(self._sim, c)
+        with self._lock:
+            lib.shimmy_sim_get_counters(self._sim, c)
         return {k: getattr(c, k) for k, _ in ffi.typeof("shimmy_sim_counters").fields}
 
     def save(self):
@@ -269,7 +286,7 @@ class Simulation:
         self._call(lib.shimmy_sim_restore, ffi.from_buffer(data), len(data))
 
     def __repr__(self):
-        return "Simulation(t=%.6g s, %s)" % (self.t, self.model.config.source)
+        return "Simulation(t=%.6g s, %s)" % (self.t, self.model.config.name)
 
 
 def _error(status, err):

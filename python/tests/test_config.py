@@ -147,3 +147,25 @@ def test_missing_file():
     with pytest.raises(ps.ShimmyError) as e:
         ps.Config("/nonexistent/gear.ini")
     assert e.value.status_name == "EIO" and "/nonexistent/gear.ini" in e.value.message
+
+
+def test_sections_and_missing_ones(cli, tmp_path, examples):
+    """A file without [contact] (a stability-only gear) loads; a touchdown of it is refused
+    with the CLI's message, naming the first missing section."""
+    som = ps.Config(os.path.join(examples, "somieski.ini"))
+    assert "contact" not in som.sections and "tyre" in som.sections
+    with pytest.raises(ps.ConfigError) as e:
+        ps.simulate(som)
+    rc, _, err = cli("simulate", os.path.join(examples, "somieski.ini"), "--no-plot",
+                     "--out", tmp_path)
+    assert rc == 2 and err.strip() == "shimmy simulate: " + e.value.message
+    assert e.value.file == som.source and e.value.key is None
+    ps.stability(som)  # what it is for
+
+
+def test_section_key_keywords_get_the_librarys_message(cli):
+    with pytest.raises(ps.ConfigError) as e:
+        ps.Config().update(contact_f9=1)
+    rc, _, err = cli("simulate", "--set", "contact.f9=1", "--no-plot", "--out", "unused")
+    assert rc == 2 and err.strip() == "shimmy simulate: " + e.value.message
+    assert e.value.key == "contact.f9"

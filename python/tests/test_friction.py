@@ -65,6 +65,16 @@ def test_broadcasting_and_layouts(spot):
     assert spot.resultants(np.empty((0, 3)), 1.0, 1.0).array.shape == (0, 3, 5)
 
 
+def test_out_array(spot):
+    v = RNG.normal(size=(3, 50))
+    buf = np.empty((50, 5))
+    r = spot.resultants(*v, out=buf)
+    assert r.array is buf and np.array_equal(buf, spot.resultants(*v).array)
+    for bad in (np.empty((50, 4)), np.empty((5, 50)).T, np.empty((50, 5), dtype=np.float32)):
+        with pytest.raises(ValueError, match="out"):
+            spot.resultants(*v, out=bad)
+
+
 def test_bad_input_is_refused(spot):
     v = np.ones(10)
     v[7] = np.nan
@@ -134,6 +144,16 @@ def test_limit_surface(spot):
     F = np.hypot(ls.F1[eq] / spot.f1, ls.F2[eq] / spot.f2)
     assert np.allclose(F, spot.N, rtol=1e-9)
     assert np.all(ls.F1 * ls.v1 + ls.F2 * ls.v2 + ls.Mz * ls.omega <= 1e-9 * spot.N)
+
+
+def test_replace(spot):
+    sharp = spot.replace(delta=0.0)
+    assert sharp.delta == 0.0 and sharp.a == spot.a and sharp.default_method == spot.default_method
+    assert spot.delta > 0                     # the original is untouched
+    uniform = spot.replace(pressure="uniform")
+    assert uniform.exponent == 0.0 and uniform.pressure == "uniform"
+    with pytest.raises(TypeError, match="radius"):
+        spot.replace(radius=1.0)
 
 
 def test_curves(tmp_path, spot):

@@ -102,3 +102,11 @@ def test_pandas():
     pandas = pytest.importorskip("pandas")
     df = ps.simulate(run_t_end=0.05).to_pandas()
     assert isinstance(df, pandas.DataFrame) and list(df.columns) == list(ps.COLUMNS)
+
+
+def test_plots_are_the_clis(cli, tmp_path):
+    rc, _, err = cli("simulate", "--out", tmp_path / "cli")
+    assert rc == 0, err
+    ps.simulate().write(tmp_path / "py")
+    for png in ("touchdown.png", "accelerations.png"):
+        assert (tmp_path / "py" / png).read_bytes() == (tmp_path / "cli" / png).read_bytes(), png

@@ -95,6 +95,11 @@ def test_state_outputs_and_reset(model):
         sim.advance(1.0, sample_step=0.0)
 
 
+def test_overrides_belong_to_the_model(model):
+    with pytest.raises(TypeError):
+        ps.Simulation(model, f1=0.8)
+
+
 def test_step(model):
     sim = ps.Simulation(model)
     sim.step(1e-3)
