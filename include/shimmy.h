@@ -490,7 +490,8 @@ typedef struct {
 } shimmy_sampling;
 
 /* Integrate to t_stop (>= the current time; the integrator stops exactly there). sampling
- * may be NULL. Samples are interpolated: they do not change the trajectory. */
+ * may be NULL. Samples are interpolated; the trajectory does not depend on them but through
+ * CVODE's first step after a (re)start, which it sizes from the first output time. */
 int shimmy_sim_advance(shimmy_sim *sim, double t_stop, const shimmy_sampling *sampling,
                        shimmy_error *err);
 

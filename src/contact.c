@@ -243,6 +243,8 @@ int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spo
                                const ptrdiff_t stride[3], shimmy_contact_load *out,
                                shimmy_error *err)
 {
+    if (!friction || !spot || (n > 0 && (!v1 || !v2 || !omega || !stride || !out)))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "friction array: a NULL argument");
     int status = shimmy_spot_check(spot, err);
     if (status)
         return status;

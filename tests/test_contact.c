@@ -389,6 +389,9 @@ static void test_array(void)
         other.N = -1.0;
         CHECK(shimmy_friction_eval_array(fr, &other, 1, v, v, v, rows, out, &err) == SHIMMY_EINVAL,
               "bad spot refused");
+        CHECK(shimmy_friction_eval_array(fr, &s, 1, v, NULL, v, rows, out, &err) == SHIMMY_EINVAL &&
+                  shimmy_friction_eval_array(fr, &s, 0, NULL, NULL, NULL, NULL, NULL, &err) == 0,
+              "NULL arrays refused, none needed for n = 0");
         shimmy_friction_delete(fr);
     }
 }

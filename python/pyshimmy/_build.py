@@ -1,6 +1,10 @@
 """cffi (API mode) builder of pyshimmy._lib: the declarations of include/shimmy.h that the
-package calls, compiled against the installed libshimmy found by pkg-config."""
+package calls, compiled against the installed libshimmy found by pkg-config. They repeat the
+header's, and the compiler holds them to it: cffi's generated C takes each function with the
+type declared here and checks each struct's fields and size against the real header, under
+-Werror, so a declaration that drifts from shimmy.h fails the build."""
 import os
+import re
 import shlex
 import subprocess
 
@@ -265,6 +269,26 @@ extern "Python" void pyshimmy_sweep_progress(void *user, size_t done, size_t tot
 HERE = os.path.dirname(os.path.abspath(__file__))
 with open(os.path.join(HERE, "_helpers.c"), encoding="utf-8") as f:
     SOURCE = f.read()
+
+# cffi checks the structs against the header but calls functions through their declared
+# parameter types (an int declared for a double would convert silently): take each function's
+# address as a pointer of the type declared here, an error under -Werror if they differ.
+_PROTOTYPE = re.compile(r"^(?!typedef|extern)([A-Za-z_][\w \t\*]*?[\s\*])(\w+)\(([^;]*)\);",
+                        re.MULTILINE)
+
+
+def prototype_checks(cdef):
+    lines = ["static void pyshimmy_check_prototypes(void) __attribute__((unused));",
+             "static void pyshimmy_check_prototypes(void)", "{"]
+    for k, (ret, name, params) in enumerate(_PROTOTYPE.findall(cdef)):
+        params = " ".join(params.split())
+        lines.append("    %s(*p%d)(%s) = %s;" % (ret.strip() + " ", k, params, name))
+        lines.append("    (void)p%d;" % k)
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+SOURCE += prototype_checks(CDEF)
 
 
 def pkg_config(*args):

@@ -30,8 +30,10 @@ int pyshimmy_interrupt_begin(void)
 int pyshimmy_interrupt_end(void)
 {
     const int got = pyshimmy_signal != 0;
-    if (pyshimmy_depth > 0 && --pyshimmy_depth == 0)
+    if (pyshimmy_depth > 0 && --pyshimmy_depth == 0) {
         sigaction(SIGINT, &pyshimmy_old, NULL);
+        pyshimmy_signal = 0; /* seen: later calls must not stop on it */
+    }
     return got;
 }
 

@@ -65,9 +65,11 @@ def _read_sweep_csv(path):
         col = [r[j] for r in body]
         if name == "status":
             table[name] = np.array(col, dtype=object)
-        elif name == "case" or name in ("rhs_evaluations", "steps", "jacobian_evaluations",
-                                         "friction_evaluations"):
-            table[name] = np.array([int(float(v)) for v in col], dtype=np.int64)
+        elif name == "case":
+            table[name] = np.array([int(v) for v in col], dtype=np.int64)
+        elif name in ("rhs_evaluations", "steps", "jacobian_evaluations", "friction_evaluations"):
+            values = np.array([float(v) for v in col])  # nan for a failed case
+            table[name] = values.astype(np.int64) if np.all(np.isfinite(values)) else values
         else:
             try:
                 table[name] = np.array([float(v) for v in col])

@@ -109,8 +109,8 @@ class Config:
             self._text = ffi.string(lib.shimmy_config_rg1_text())
             self._path = None
         else:
-            path = os.fspath(path)
-            check(lib.shimmy_config_load(path.encode(), 0, self._cfg, err), err)
+            path = os.fsdecode(path)
+            check(lib.shimmy_config_load(os.fsencode(path), 0, self._cfg, err), err)
             with open(path, "rb") as f:
                 self._text = f.read()
             self._path = path

@@ -173,7 +173,9 @@ class Simulation:
     def advance(self, t_stop, sample_step=None):
         """Integrate to t_stop (the integrator stops exactly there). With sample_step: returns
         the outputs (rows of COLUMNS) at every multiple of it in (t, t_stop) and at t_stop,
-        interpolated (they do not change the trajectory)."""
+        interpolated (docs/simulation.md: they change the trajectory only through CVODE's
+        first step after a (re)start). Ctrl-C stops a sampled advance at a sample
+        (KeyboardInterrupt; the simulation is then at that sample)."""
         t_stop = float(t_stop)
         if sample_step is None:
             self._call(lib.shimmy_sim_advance, t_stop, ffi.NULL)
@@ -193,7 +195,8 @@ class Simulation:
             sampling = ffi.new("shimmy_sampling *")
             sampling.step, sampling.user = step, samples
             sampling.sample = ffi.addressof(lib, "pyshimmy_collect")
-            status = lib.shimmy_sim_advance(self._sim, t_stop, sampling, self._err)
+            with interruptible():  # a sample polls for Ctrl-C
+                status = lib.shimmy_sim_advance(self._sim, t_stop, sampling, self._err)
             if status != lib.SHIMMY_OK:
                 raise _error(status, self._err)
         if samples.status != lib.SHIMMY_OK:

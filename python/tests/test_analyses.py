@@ -27,6 +27,23 @@ def test_sweep_equals_the_cli(cli, tmp_path, examples):
             assert r[k][3] == one.summary[k] or (np.isnan(r[k][3]) and np.isnan(one.summary[k])), k
 
 
+def test_a_failing_case_is_a_result(cli, tmp_path):
+    """a = 0.15 m and h = 12 1/m are each right on RG-1, together |h| a = 1.8 > 1: that
+    case fails with its reason, the others run; the CLI writes the same file."""
+    ini = tmp_path / "rg1.ini"
+    ini.write_bytes(ps.Config().identity())
+    vary = {"contact.semi_axis_a": [0.08, 0.15], "contact.rolling_h": [5, 12]}
+    r = ps.sweep(ini, vary, tmp_path / "py", overrides={"run.t_end": 0.2})
+    assert r.report["failed"] == 1 and list(r["status"][:3]) == ["ok"] * 3
+    assert r["status"][3].startswith("configuration error") and "|h| a" in r["status"][3]
+    assert np.isnan(r["spinup_time"][3]) and np.isnan(r["steps"][3])
+    rc, _, err = cli("sweep", ini, "--vary", "contact.semi_axis_a=0.08,0.15", "--vary",
+                     "contact.rolling_h=5,12", "--set", "run.t_end=0.2", "--out", tmp_path / "cli",
+                     "--no-plot")
+    assert rc == 0, err
+    assert (tmp_path / "py" / "sweep.csv").read_bytes() == (tmp_path / "cli" / "sweep.csv").read_bytes()
+
+
 def test_python_resumes_a_cli_sweep(cli, tmp_path, examples):
     """The journal's identity is the CLI's: a sweep the CLI began, Python finishes."""
     ini = os.path.join(examples, "rg1.ini")
