@@ -40,23 +40,29 @@ def test_simulations_of_one_model_in_threads():
             assert np.array_equal(st, want.state)
 
 
-def test_long_calls_release_the_gil():
-    """While a touchdown runs in a thread, the main thread keeps running Python."""
-    done = threading.Event()
-    ticks = 0
+def count_for(seconds, stop=None):
+    """Python loop iterations in `seconds` (or until stop is set)."""
+    n, end = 0, time.perf_counter() + seconds
+    while time.perf_counter() < end and not (stop and stop.is_set()):
+        n += 1
+    return n
 
-    def work():
-        ps.simulate(contact_method="exact", run_t_end=1.0)
-        done.set()
-    t = threading.Thread(target=work)
+
+def test_long_calls_release_the_gil():
+    """While a touchdown runs in a thread, the main thread keeps running Python at nearly its
+    own pace (a held GIL would stop it for the whole call)."""
+    free = count_for(0.1) / 0.1
+    done = threading.Event()
+    t = threading.Thread(target=lambda: (ps.simulate(run_max_step=1e-5),
+                                         done.set()))
     t0 = time.perf_counter()
     t.start()
-    while not done.is_set():
-        ticks += 1
-    t.join()
+    ticks = count_for(60.0, done)
     elapsed = time.perf_counter() - t0
-    # a held GIL would leave the loop a switch interval or two (5 ms each) of the run
-    assert elapsed > 0.02 and ticks > 1000 * elapsed
+    t.join()
+    assert elapsed > 0.05, "the call is too short to tell"
+    assert ticks / elapsed > 0.3 * free, "main thread at %.0f%% of its pace" % (
+        100 * ticks / elapsed / free)
 
 
 def test_friction_arrays_in_threads():
@@ -78,7 +84,7 @@ def test_no_leaks():
     v = np.linspace(-1, 1, 1000)
 
     def once():
-        ps.simulate(run_t_end=0.05).data.sum()
+        ps.simulate(run_t_end=0.5).data.sum()   # 1001 rows: 176 kB a call in C
         s = ps.Simulation(run_t_end=0.05)
         s.advance(0.05, sample_step=1e-3)
         s.restore(s.save())
@@ -101,7 +107,8 @@ def test_no_leaks():
     tracemalloc.stop()
     grown = sum(s.size_diff for s in m1.compare_to(m0, "filename"))
     assert grown < 200_000, "Python objects grew by %d bytes over 300 rounds" % grown
-    # each round allocates some 2 MB in C (tables, series): a leak of any would show here
+    # each round allocates some 0.8 MB in C (a friction table of 218 kB for each model and
+    # spot, the rows of 176 kB, simulations): a leak of any of them (over 50 MB) would show
     assert r1 - r0 < 8_000, "resident size grew by %d KiB over 300 rounds" % (r1 - r0)
 
 
