@@ -276,7 +276,7 @@ typedef struct {
     shimmy_gear gear;
     shimmy_run run;
     shimmy_tyre tyre;
-    int has_gear, has_run, has_tyre; /* which sections the file had */
+    int has_contact, has_gear, has_run, has_tyre; /* which sections the file had */
     char source[512];                /* the file it came from, for messages */
 } shimmy_config;
 

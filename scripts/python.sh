@@ -18,7 +18,8 @@ while [ $# -gt 0 ]; do
   shift
 done
 bash scripts/deps.sh
-# an optimised build of its own (-O3): the friction engine is twice as fast as at -O2
+# an optimised build of its own (-O3): the table friction law costs about 85 ns there against
+# 120 ns at the -O2 of build/ (docs/benchmarks.md)
 cmake -S . -B build-python -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build-python -j"$(nproc)" --target shimmy_shared shimmy shimmy_cli >/dev/null
 py=/usr/bin/python3   # Debian's Python: its numpy and cffi are the ones the package builds on

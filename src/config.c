@@ -226,8 +226,7 @@ int shimmy_config_load_string(const char *text, const char *name, int need, shim
         const cfg_section *sec = cfg_sections[s];
         const cfg_seen *seen = &ctx->seen[s];
         bool present = seen->section_line > 0;
-        if (sec->presence != (size_t)-1)
-            *(int *)((char *)cfg + sec->presence) = present;
+        *(int *)((char *)cfg + sec->presence) = present;
         if (!present && !(need & sec->bit))
             continue;
         if (!present) {

@@ -45,7 +45,7 @@ typedef struct cfg_section cfg_section;
 struct cfg_section {
     const char *name;
     int bit;         /* SHIMMY_NEED_* */
-    size_t presence; /* offset of its has_* flag in shimmy_config, or (size_t)-1 */
+    size_t presence; /* offset of its has_* flag in shimmy_config */
     const cfg_key *keys;
     int nkeys;
     /* Rules across keys after the section is read (required alternatives, defaults). */

@@ -194,7 +194,7 @@ static int run_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen
 
 /* ---------------------------------------------------------------------------------------- */
 
-const cfg_section shimmy_cfg_contact = {"contact", SHIMMY_NEED_CONTACT, (size_t)-1, contact_keys,
+const cfg_section shimmy_cfg_contact = {"contact", SHIMMY_NEED_CONTACT, OFF(has_contact), contact_keys,
                                         (int)(sizeof contact_keys / sizeof *contact_keys),
                                         contact_finish};
 const cfg_section shimmy_cfg_gear = {"gear", SHIMMY_NEED_GEAR, OFF(has_gear), gear_keys,

@@ -64,7 +64,7 @@ static void test_rg1_values(void)
     CHECK_NEAR(cfg.contact.spot.exponent, 0.5, 0, "Hertz exponent");
     CHECK(cfg.contact.spot.pressure == SHIMMY_PRESSURE_HERTZ, "hertz");
     CHECK(cfg.contact.load == SHIMMY_LOAD_CONSTANT, "constant load by default");
-    CHECK(cfg.has_gear && cfg.has_run && cfg.has_tyre, "sections present");
+    CHECK(cfg.has_contact && cfg.has_gear && cfg.has_run && cfg.has_tyre, "sections present");
     /* docs/model.md §5: 4 % of critical on each coordinate alone. */
     double ca = cos(cfg.gear.alpha), sa = sin(cfg.gear.alpha), tc = 0.30 * ca;
     double Jg = 150 * tc * tc + 7 * sa * sa + 7 * ca * ca;
@@ -201,8 +201,15 @@ static void test_structure_errors(void)
     CHECK(shimmy_config_load_string(only_contact, "c.ini", SHIMMY_NEED_CONTACT, &cfg, &err) ==
               SHIMMY_OK,
           "contact-only file for a contact-only caller: %s", err.message);
-    CHECK(!cfg.has_gear, "no gear");
+    CHECK(cfg.has_contact && !cfg.has_gear, "contact, no gear");
     expect_error(only_contact, "missing [gear]", "missing section [gear]", NULL, NULL);
+    const char *only_gear = strstr(shimmy_config_rg1_text(), "[gear]");
+    const char *contact = strstr(shimmy_config_rg1_text(), "[contact]");
+    char gear[4096];
+    snprintf(gear, sizeof gear, "%.*s", (int)(contact - only_gear), only_gear);
+    CHECK(shimmy_config_load_string(gear, "g.ini", 0, &cfg, &err) == SHIMMY_OK &&
+              !cfg.has_contact && cfg.has_gear,
+          "a gear-only file has no [contact]: %s", err.message);
 }
 
 static void test_file_errors(void)

@@ -82,7 +82,7 @@ typedef struct { shimmy_spot spot; shimmy_friction_method method; shimmy_load_ki
     shimmy_contact_config;
 typedef struct {
     shimmy_contact_config contact;
-    int has_gear, has_run, has_tyre;
+    int has_contact, has_gear, has_run, has_tyre;
     char source[...];
     ...;
 } shimmy_config;
@@ -181,6 +181,16 @@ int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double s
                                  const char *title, shimmy_error *err);
 int shimmy_mkdir_p(const char *path, shimmy_error *err);
 
+typedef struct {
+    int count;
+    int range;
+    double start, stop;
+    int numeric;
+    char **list;
+} shimmy_values;
+int shimmy_values_parse(const char *spec, shimmy_values *out, shimmy_error *err);
+void shimmy_values_free(shimmy_values *values);
+
 typedef struct shimmy_sweep shimmy_sweep;
 int shimmy_sweep_create(const shimmy_config *base, const char *identity, shimmy_sweep **out,
                         shimmy_error *err);
@@ -259,7 +269,7 @@ int pyshimmy_interrupt_end(void);
 int pyshimmy_should_stop(void *user);
 int pyshimmy_progress_stop(void *user, double t, double t_end);
 int pyshimmy_map_progress_stop(void *user, int done, int total);
-typedef struct { double *rows; size_t n, max; int status; } pyshimmy_samples;
+typedef struct { double *rows; size_t n, max; int status; int poll; } pyshimmy_samples;
 int pyshimmy_collect(void *user, shimmy_sim *sim);
 
 extern "Python" void pyshimmy_sweep_progress(void *user, size_t done, size_t total,

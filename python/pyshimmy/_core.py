@@ -79,15 +79,14 @@ def check(status, err):
 @contextmanager
 def interruptible():
     """Ctrl-C during a long call: the library stops at its next poll; raise KeyboardInterrupt
-    after it returned. Only the main thread owns the signal handler."""
+    after it returned. Only the main thread owns the signal handler: yields whether this call
+    has it (then give the library the polling callbacks, else none)."""
     main = threading.current_thread() is threading.main_thread()
     if main:
         lib.pyshimmy_interrupt_begin()
-    state = {"interrupted": False}
     try:
-        yield state
+        yield main
     finally:
-        if main and lib.pyshimmy_interrupt_end():
-            state["interrupted"] = True
-    if state["interrupted"]:
+        interrupted = main and lib.pyshimmy_interrupt_end()
+    if interrupted:
         raise KeyboardInterrupt

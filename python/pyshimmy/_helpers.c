@@ -55,11 +55,13 @@ int pyshimmy_map_progress_stop(void *user, int done, int total)
     return pyshimmy_signal != 0;
 }
 
-/* Samples of shimmy_sim_advance written into rows the caller sized (max of them). */
+/* Samples of shimmy_sim_advance written into rows the caller sized (max of them); with
+ * poll, a Ctrl-C caught by pyshimmy_interrupt_begin stops the advance at a sample. */
 typedef struct {
     double *rows;
     size_t n, max;
     int status;
+    int poll;
 } pyshimmy_samples;
 
 int pyshimmy_collect(void *user, shimmy_sim *sim)
@@ -73,5 +75,5 @@ int pyshimmy_collect(void *user, shimmy_sim *sim)
     if (s->status)
         return 1;
     s->n++;
-    return pyshimmy_signal != 0;
+    return s->poll && pyshimmy_signal != 0;
 }

@@ -4,7 +4,6 @@ import csv
 import os
 import sys
 import tempfile
-import threading
 
 import numpy as np
 
@@ -94,15 +93,9 @@ class _Progress:
             sys.stderr.write("\n")
 
 
-_progress_lock = threading.Lock()
-_progress_handles = {}
-
-
 @ffi.def_extern()
 def pyshimmy_sweep_progress(user, done, total, done_at_start):
-    p = _progress_handles.get(int(ffi.cast("uintptr_t", user)))
-    if p is not None:
-        p.update(done, total)
+    ffi.from_handle(user).update(done, total)
 
 
 def sweep(config=None, vary=None, out=None, *, overrides=None, jobs=0, resume=False,
@@ -131,21 +124,17 @@ def sweep(config=None, vary=None, out=None, *, overrides=None, jobs=0, resume=Fa
         opts = ffi.new("shimmy_sweep_options *")
         opts.jobs, opts.resume, opts.plots = int(jobs), int(bool(resume)), int(bool(plots))
         bar = _Progress(progress)
-        key = id(bar)
-        with _progress_lock:
-            _progress_handles[key] = bar
-        opts.progress = lib.pyshimmy_sweep_progress
-        opts.progress_user = ffi.cast("void *", key)
+        handle = ffi.new_handle(bar)  # alive until the sweep returns
+        if bar.enabled:
+            opts.progress, opts.progress_user = lib.pyshimmy_sweep_progress, handle
         rep = ffi.new("shimmy_sweep_report *")
         try:
-            with interruptible():
-                if threading.current_thread() is threading.main_thread():
+            with interruptible() as polling:
+                if polling:
                     opts.should_stop = ffi.addressof(lib, "pyshimmy_should_stop")
                 status = lib.shimmy_sweep_run(sw, d, opts, rep, err)
         finally:
             bar.end()
-            with _progress_lock:
-                del _progress_handles[key]
         check(status, err)
         report = {k: int(getattr(rep, k)) for k, _ in ffi.typeof("shimmy_sweep_report").fields}
         table = _read_sweep_csv(os.path.join(directory, "sweep.csv"))
@@ -197,11 +186,15 @@ class StabilityMap:
 def _speed_range(cfg, speed):
     if speed is None:
         return cfg["tyre.speed_min"], cfg["tyre.speed_max"], cfg["tyre.speed_count"]
-    if isinstance(speed, str):
-        parts = speed.split(":")
-        if len(parts) != 3:
+    if isinstance(speed, str):  # read as the CLI's --speed: the library's value-spec parser
+        values = ffi.new("shimmy_values *")
+        ok = lib.shimmy_values_parse(speed.encode(), values, ffi.NULL) == lib.SHIMMY_OK and \
+            values.range
+        parsed = (values.start, values.stop, values.count)
+        lib.shimmy_values_free(values)
+        if not ok:
             raise ValueError("speed %r: expected START:STOP:COUNT" % speed)
-        speed = (float(parts[0]), float(parts[1]), int(parts[2]))
+        speed = parsed
     v0, v1, n = speed
     if not (0 < float(v0) < float(v1)) or int(n) < 2 or int(n) != n:
         raise ValueError("speed %r: expected 0 < START < STOP and COUNT >= 2 (the CLI's "
@@ -227,9 +220,8 @@ def stability(config=None, speed=None, map=None, out=None, *, overrides=None, pl
     try:
         if map is not None:
             spec = map if isinstance(map, str) else _spec(*map)
-            with interruptible():
-                prog = (ffi.addressof(lib, "pyshimmy_map_progress_stop")
-                        if threading.current_thread() is threading.main_thread() else ffi.NULL)
+            with interruptible() as polling:
+                prog = ffi.addressof(lib, "pyshimmy_map_progress_stop") if polling else ffi.NULL
                 status = lib.shimmy_stability_map_compute(cfg._cfg, spec.encode(), v0, v1, n, prog,
                                                           ffi.NULL, m, err)
             check(status, err)

@@ -114,7 +114,6 @@ class Config:
             with open(path, "rb") as f:
                 self._text = f.read()
             self._path = path
-        self._has_contact = self._contact_given()
 
     @classmethod
     def from_string(cls, text, name="<string>"):
@@ -125,18 +124,7 @@ class Config:
         err = new_error()
         check(lib.shimmy_config_load_string(text.encode(), name.encode(), 0, self._cfg, err), err)
         self._text, self._path = text.encode(), None
-        self._has_contact = self._contact_given()
         return self
-
-    def _contact_given(self):
-        """Whether the text has [contact]: shimmy_config has no flag for it, so read it
-        again requiring it and look for the library's "missing section" message."""
-        scratch, err = ffi.new("shimmy_config *"), new_error()
-        name = self._cfg.source
-        if lib.shimmy_config_load_string(self._text, name, lib.SHIMMY_NEED_CONTACT, scratch,
-                                         err) == lib.SHIMMY_OK:
-            return True
-        return ffi.string(err.message) != ffi.string(name) + b": missing section [contact]"
 
     @classmethod
     def rg1(cls):
@@ -148,7 +136,6 @@ class Config:
         other = Config.__new__(Config)
         other._cfg = ffi.new("shimmy_config *", self._cfg[0])
         other._sets, other._text, other._path = list(self._sets), self._text, self._path
-        other._has_contact = self._has_contact
         return other
 
     @property
@@ -168,7 +155,7 @@ class Config:
     def sections(self):
         """The sections it has, of contact, gear, run, tyre."""
         c = self._cfg
-        return tuple(s for s, has in (("contact", self._has_contact), ("gear", c.has_gear),
+        return tuple(s for s, has in (("contact", c.has_contact), ("gear", c.has_gear),
                                       ("run", c.has_run), ("tyre", c.has_tyre)) if has)
 
     @property

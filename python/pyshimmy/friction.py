@@ -183,11 +183,12 @@ class Spot:
             raise ValueError("n = %r: expected at least 2" % (n,))
         t = np.linspace(0.0, np.pi, int(n))[:, None]
         p = np.linspace(-np.pi, np.pi, 2 * int(n))[None, :]
-        v1, v2, aw = np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t) + 0 * p
+        v1, v2 = np.sin(t) * np.cos(p), np.sin(t) * np.sin(p)
+        omega = np.repeat(np.cos(t) / self.a, v1.shape[1], axis=1)
         sharp = self.replace(delta=0.0)
         sharp._laws = self._laws  # the same shape: the same prepared laws
-        r = sharp.resultants(v1, v2, aw / self.a, method)
-        return LimitSurface(v1, v2, aw / self.a, r.F1, r.F2, r.Mz)
+        r = sharp.resultants(v1, v2, omega, method)
+        return LimitSurface(v1, v2, omega, r.F1, r.F2, r.Mz)
 
     def write_curves(self, directory):
         """directory/curves.csv, curves.png, curves_error.png: `shimmy contact --curves`."""

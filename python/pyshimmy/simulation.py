@@ -102,8 +102,8 @@ def simulate(config=None, overrides=None, **kw):
     opts = ffi.new("shimmy_sim_options *")
     opts.series = series
     err = new_error()
-    with interruptible():
-        if threading.current_thread() is threading.main_thread():
+    with interruptible() as polling:
+        if polling:
             opts.progress = ffi.addressof(lib, "pyshimmy_progress_stop")
         status = lib.shimmy_simulate(cfg._cfg, opts, summary, err)
     if status != lib.SHIMMY_OK:
@@ -153,9 +153,7 @@ class Simulation:
 
     def _call(self, fn, *args):
         with self._lock:
-            status = fn(self._sim, *args, self._err)
-            if status != lib.SHIMMY_OK:
-                raise _error(status, self._err)
+            check(fn(self._sim, *args, self._err), self._err)
 
     def reset(self):
         """Back to the touchdown state of the configuration's [run] (t = 0)."""
@@ -195,10 +193,10 @@ class Simulation:
             sampling = ffi.new("shimmy_sampling *")
             sampling.step, sampling.user = step, samples
             sampling.sample = ffi.addressof(lib, "pyshimmy_collect")
-            with interruptible():  # a sample polls for Ctrl-C
+            with interruptible() as polling:  # then each sample polls for Ctrl-C
+                samples.poll = polling
                 status = lib.shimmy_sim_advance(self._sim, t_stop, sampling, self._err)
-            if status != lib.SHIMMY_OK:
-                raise _error(status, self._err)
+            check(status, self._err)
         if samples.status != lib.SHIMMY_OK:
             raise ShimmyError(samples.status, "samples of advance: more than %d" % samples.max)
         return rows[:samples.n]
@@ -278,9 +276,7 @@ class Simulation:
             size = lib.shimmy_sim_state_size(self._sim)
             buf = ffi.new("char[]", size)
             written = ffi.new("size_t *")
-            status = lib.shimmy_sim_save(self._sim, buf, size, written, self._err)
-            if status != lib.SHIMMY_OK:
-                raise _error(status, self._err)
+            check(lib.shimmy_sim_save(self._sim, buf, size, written, self._err), self._err)
             return ffi.buffer(buf, written[0])[:]
 
     def restore(self, saved):
@@ -291,7 +287,3 @@ class Simulation:
     def __repr__(self):
         return "Simulation(t=%.6g s, %s)" % (self.t, self.model.config.name)
 
-
-def _error(status, err):
-    from ._core import error_from
-    return error_from(status, err)

@@ -138,8 +138,7 @@ def test_table_accuracy(spot):
 def test_limit_surface(spot):
     ls = spot.limit_surface(n=17, method="exact")
     assert ls.F1.shape == (17, 34)
-    # at the poles (pure spin) no force along the heading without rolling shift... but h != 0
-    # moves it; at the equator (pure sliding) |F| reaches f N along the sliding direction
+    # at the equator (pure sliding, no spin) the friction force is f N, anisotropy scaled out
     eq = 8
     F = np.hypot(ls.F1[eq] / spot.f1, ls.F2[eq] / spot.f2)
     assert np.allclose(F, spot.N, rtol=1e-9)

@@ -59,7 +59,7 @@ def test_rg1_figures():
     assert r.t[0] == 0.0 and r.t[-1] == c["run.t_end"]
     # peaks are taken over every integrator step, the rows sample them
     assert 0.95 * r.summary["max_abs_ny_g"] < np.max(np.abs(r.n_y)) <= r.summary["max_abs_ny_g"]
-    assert r["n_y"] is not None and np.shares_memory(r["n_y"], r.data)   # views, no copies
+    assert np.shares_memory(r["n_y"], r.data)   # views, no copies
     with pytest.raises(KeyError):
         r["nope"]
 
