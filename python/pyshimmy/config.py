@@ -233,9 +233,10 @@ class Config:
 
     def __contains__(self, name):
         try:
-            return _BY_NAME[resolve_key(name)].section in self.sections
+            key = _BY_NAME.get(resolve_key(name))
         except ConfigError:
             return False
+        return key is not None and key.section in self.sections
 
     def __eq__(self, other):
         return isinstance(other, Config) and self.fingerprint == other.fingerprint

@@ -136,6 +136,14 @@ def test_registry():
     assert method.choices == ps.METHODS
 
 
+def test_contains():
+    som = ps.Config.from_string("[contact]\npressure = hertz\nrolling_h = 0\nregularisation = 0\n"
+                                "semi_axis_a = 0.1\nsemi_axis_b = 0.1\nf1 = 0.5\nf2 = 0.5\n"
+                                "normal_load = 1\n")
+    assert "contact.f1" in som and "f1" in som and "contact_f1" in som
+    assert "gear.mass" not in som and "contact.f9" not in som and "nope" not in som
+
+
 def test_copy_is_independent():
     a = ps.Config()
     b = a.copy()
