@@ -13,7 +13,8 @@ static const char usage[] =
     "usage: shimmy simulate [CONFIG] [--set SECTION.KEY=VALUE]... [--out DIR] [--no-plot]\n"
     "\n"
     "Simulates one touchdown (RG-1 when no CONFIG is given) and writes into DIR\n"
-    "(default ./out): timeseries.csv, summary.json, touchdown.png, accelerations.png.\n"
+    "(default ./out): timeseries.csv, summary.json, touchdown.png, accelerations.png,\n"
+    "and for a landing (load = landing) loads.png and strut.png.\n"
     "\n"
     "  --set S.K=V     override a key of CONFIG (repeatable; checked together)\n"
     "  --out DIR       output directory (default ./out)\n"
@@ -97,8 +98,11 @@ int cmd_simulate(int argc, char **argv)
              shimmy_friction_method_name(cfg.contact.method));
     if (!status)
         status = shimmy_write_summary_json(json, &sum, &cfg, command, &err);
+    const int landing = cfg.contact.load == SHIMMY_LOAD_LANDING;
     if (!status && plot)
         status = shimmy_write_touchdown_plots(out, csv, sum.spinup_time, title, &err);
+    if (!status && plot && landing)
+        status = shimmy_write_landing_plots(out, csv, &sum, title, &err);
     free(csv);
     free(json);
     if (status)
@@ -113,6 +117,26 @@ int cmd_simulate(int argc, char **argv)
     print_value("max |n_y| after spin-up", sum.max_abs_ny_after_spinup_g, "g");
     print_value("max |y|", sum.max_abs_y, "m");
     print_value("beat period of y", sum.beat_period_y, "s");
+    if (landing) {
+        print_value("peak vertical load N", 1e-3 * sum.max_N, "kN");
+        print_value("  at", sum.t_max_N, "s");
+        print_value("spin-up drag", 1e-3 * sum.spinup_drag, "kN");
+        print_value("  with N", 1e-3 * sum.N_at_spinup_drag, "kN");
+        print_value("spring-back drag", 1e-3 * sum.springback_drag, "kN");
+        print_value("  with N", 1e-3 * sum.N_at_springback, "kN");
+        print_value("max |F_y|", 1e-3 * sum.max_abs_Fy, "kN");
+        print_value("drag / max N", sum.drag_ratio, "(25.479: at least 0.25)");
+        print_value("max stroke", sum.max_stroke, "m");
+        print_value("max tyre deflection", sum.max_tyre_deflection, "m");
+        print_value("strut efficiency", sum.strut_efficiency, "");
+        print_value("max n_z", sum.max_n_z, "g");
+        if (sum.liftoffs)
+            printf("  %-28s %ld, the first at %.6g s\n", "tyre lift-offs", sum.liftoffs,
+                   sum.t_liftoff);
+        else
+            printf("  %-28s none\n", "tyre lift-offs");
+        printf("  %-28s %ld\n", "strut bottomed", sum.bottomings);
+    }
     printf("  %-28s %ld steps, %ld rhs evaluations, %.3f s\n", "solver", sum.steps,
            sum.rhs_evaluations, sum.wall_seconds);
     return 0;

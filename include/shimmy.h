@@ -200,7 +200,9 @@ double shimmy_table_eval(const shimmy_table *table, double x);
 typedef enum {
     SHIMMY_LOAD_CONSTANT = 0, /* N = normal_load (the paper) */
     SHIMMY_LOAD_RAMP = 1,     /* N rises linearly from load_initial to normal_load over load_rise_time */
-    SHIMMY_LOAD_TABLE = 2     /* N(t) from load_table */
+    SHIMMY_LOAD_TABLE = 2,    /* N(t) from load_table */
+    SHIMMY_LOAD_LANDING = 3   /* N(t) from the tyre of the landing impact ([landing], [strut],
+                                 [tyre_vertical]; docs/landing.md) */
 } shimmy_load_kind;
 
 /* [contact]: the spot, its friction, the normal load and how they vary. */
@@ -270,13 +272,66 @@ typedef struct {
     int speed_count;             /* points in that range */
 } shimmy_tyre;
 
+/* Which CS 25.473 condition a landing run takes: its sprung mass and sink speed. */
+typedef enum {
+    SHIMMY_WEIGHT_LANDING = 0, /* design landing weight at landing_sink_speed (3.05 m/s) */
+    SHIMMY_WEIGHT_TAKEOFF = 1  /* design take-off weight at takeoff_sink_speed (1.83 m/s) */
+} shimmy_landing_weight;
+
+/* [landing]: the aircraft above this wheel at touchdown (docs/landing.md). */
+typedef struct {
+    shimmy_landing_weight weight;
+    double landing_mass;        /* sprung mass m_s at design landing weight (this wheel's share), kg */
+    double landing_sink_speed;  /* m/s */
+    double takeoff_mass;        /* sprung mass at design take-off weight, kg (NaN: not given) */
+    double takeoff_sink_speed;  /* m/s */
+    double lift_ratio;          /* lift L = lift_ratio (m_s + m_u) g on the sprung mass */
+} shimmy_landing;
+
+/* [strut]: the oleo-pneumatic shock absorber (docs/landing.md). Stroke s >= 0 in compression. */
+typedef struct {
+    int locked;                 /* 1: rigid at s = 0 (tests, rigid gears) */
+    double stroke_max;          /* s_max, m */
+    double air_area;            /* A_a, m^2 */
+    double air_pressure;        /* p_a0, absolute at full extension, Pa */
+    double air_volume;          /* V_a0 at full extension, m^3 */
+    double polytropic_exponent; /* n */
+    double atmospheric_pressure; /* p_atm, Pa */
+    double oil_density;         /* rho, kg/m^3 */
+    double hydraulic_area;      /* A_h, m^2 */
+    double orifice_area;        /* A_n of compression, m^2 (NaN with a metering pin table) */
+    shimmy_table orifice_table; /* A_n against stroke (metering pin), s:A_n */
+    double recoil_orifice_area; /* A_n,r of extension, m^2 */
+    double discharge_coefficient; /* C_d */
+    double stop_stiffness;      /* end stops, N/m */
+    double stop_damping_ratio;  /* end stops' damping, fraction of critical on the unsprung mass */
+    double bearing_friction;    /* mu_b of the sliding bearings (0: none) */
+    double bearing_lever;       /* axle to lower bearing at full extension, m */
+    double bearing_spacing;     /* lower to upper bearing at full extension, m */
+} shimmy_strut;
+
+/* [tyre_vertical]: the tyre's radial force and rolling radius (docs/landing.md). */
+typedef struct {
+    double radius;              /* unloaded radius R_0, m */
+    double stiffness;           /* k_t, N/m (NaN with a force table) */
+    shimmy_table force_table;   /* F_t against deflection, m:N, from 0:0 */
+    double damping;             /* c_t, N s/m */
+    double damping_ratio;       /* c_t as a fraction of critical on the unsprung mass (NaN if
+                                   damping given) */
+    double radius_factor;       /* rolling radius R = R_0 - radius_factor delta */
+} shimmy_tyre_vertical;
+
 /* A whole configuration: what one file describes. Plain data, freely copied. */
 typedef struct {
     shimmy_contact_config contact;
     shimmy_gear gear;
     shimmy_run run;
     shimmy_tyre tyre;
+    shimmy_landing landing;
+    shimmy_strut strut;
+    shimmy_tyre_vertical tyre_vertical;
     int has_contact, has_gear, has_run, has_tyre; /* which sections the file had */
+    int has_landing, has_strut, has_tyre_vertical;
     char source[512];                /* the file it came from, for messages */
 } shimmy_config;
 
@@ -285,8 +340,13 @@ enum {
     SHIMMY_NEED_CONTACT = 1,
     SHIMMY_NEED_GEAR = 2,
     SHIMMY_NEED_RUN = 4,
-    SHIMMY_NEED_TYRE = 8
+    SHIMMY_NEED_TYRE = 8,
+    SHIMMY_NEED_LANDING = 16 /* [landing], [strut] and [tyre_vertical] */
 };
+
+/* Sprung mass and sink speed of a landing configuration's CS 25.473 condition. */
+double shimmy_landing_sprung_mass(const shimmy_config *cfg);
+double shimmy_landing_sink_speed(const shimmy_config *cfg);
 
 /* Read an INI file into cfg, checking every key; `need` lists the sections that must be there. */
 int shimmy_config_load(const char *path, int need, shimmy_config *cfg, shimmy_error *err);
@@ -371,9 +431,11 @@ unsigned long long shimmy_config_fingerprint(const shimmy_config *cfg);
  * Gear model (docs/model.md §3; paper eqs. 1-6, 9)
  * ========================================================================================== */
 
-/* State vector layout: q = (x, y, gamma, beta), then qdot. */
-enum { SHIMMY_NQ = 4, SHIMMY_NSTATE = 8 };
+/* State vector layout: q = (x, y, gamma, beta), then qdot; a landing model adds the tyre
+ * deflection delta, the stroke s and their rates (SHIMMY_NSTATE_LANDING values). */
+enum { SHIMMY_NQ = 4, SHIMMY_NSTATE = 8, SHIMMY_NSTATE_LANDING = 12 };
 enum { SHIMMY_X = 0, SHIMMY_Y = 1, SHIMMY_GAMMA = 2, SHIMMY_BETA = 3 };
+enum { SHIMMY_DELTA = 8, SHIMMY_STROKE = 9, SHIMMY_DELTA_DOT = 10, SHIMMY_STROKE_DOT = 11 };
 
 /* ============================================================================================
  * Spot and load laws (docs/model.md §3): N(t), and a, b, f1, f2 against N
@@ -395,6 +457,19 @@ typedef struct {
     double max_abs_x, max_abs_y, max_abs_gamma;
     double beat_period_y;               /* slow envelope period of y, s (NaN: none) */
     double energy_error;                /* max |energy balance residual| / energy scale */
+    /* loads at the axle (docs/landing.md): the vertical load N, and the drag and side loads the
+     * gear carries there (its elastic and damping forces, axle_drag and axle_side) */
+    double max_N, t_max_N;              /* largest vertical load, N, and its time */
+    double spinup_drag, t_spinup_drag, N_at_spinup_drag; /* largest rearward drag before spin-up */
+    double springback_drag, t_springback, N_at_springback; /* largest forward drag after it */
+    double max_abs_Fy, t_max_Fy, N_at_max_Fy; /* largest side load at the axle */
+    double drag_ratio;                  /* max(spin-up drag, spring-back) / max_N (25.479: 0.25) */
+    /* the landing model only (NaN, counts 0, with a given load) */
+    double max_stroke, t_max_stroke, max_tyre_deflection, max_strut_force;
+    double strut_efficiency;            /* integral of F_s ds to the largest stroke / (max F_s max s) */
+    double max_n_z, t_max_n_z;          /* sprung-mass load factor (F_s + L) / (m_s g) */
+    double t_liftoff;                   /* first time the tyre left the runway, s */
+    long liftoffs, bottomings;          /* times the tyre left the runway, the strut hit s_max */
     long rhs_evaluations, steps;
     long jacobian_evaluations;          /* Jacobians built (analytic or by CVODE) */
     long friction_evaluations;          /* calls of shimmy_friction_eval, all purposes */
@@ -408,15 +483,23 @@ enum {
     SHIMMY_COL_N, SHIMMY_COL_MY, SHIMMY_COL_XDOT, SHIMMY_COL_YDOT, SHIMMY_COL_GAMMA_DOT,
     SHIMMY_COL_KINETIC, SHIMMY_COL_POTENTIAL, SHIMMY_COL_WORK_AIRCRAFT,
     SHIMMY_COL_FRICTION_DISSIPATION, SHIMMY_COL_DAMPING_DISSIPATION, SHIMMY_COL_ENERGY_RESIDUAL,
+    SHIMMY_COL_AXLE_DRAG, SHIMMY_COL_AXLE_SIDE, SHIMMY_COL_AXLE_TORQUE, /* loads the gear carries */
+    SHIMMY_NCOL_GEAR, /* the columns of every run; a landing run adds those below */
+    SHIMMY_COL_DELTA = SHIMMY_NCOL_GEAR, SHIMMY_COL_DELTA_DOT, SHIMMY_COL_STROKE,
+    SHIMMY_COL_STROKE_DOT, SHIMMY_COL_STRUT_FORCE, SHIMMY_COL_AIR_FORCE, SHIMMY_COL_OIL_FORCE,
+    SHIMMY_COL_STOP_FORCE, SHIMMY_COL_BEARING_FORCE, SHIMMY_COL_NZ, SHIMMY_COL_ROLLING_RADIUS,
+    SHIMMY_COL_STRUT_DISSIPATION, SHIMMY_COL_TYRE_DISSIPATION,
     SHIMMY_NCOL
 };
 
 /* Name of a time-series column (CSV header). */
 const char *shimmy_column_name(int column);
 
-/* Rows of a time series, row-major, SHIMMY_NCOL doubles a row. */
+/* Rows of a time series, row-major, `columns` doubles a row (SHIMMY_NCOL_GEAR, or SHIMMY_NCOL
+ * for a landing run: the first `columns` of shimmy_column_name). */
 typedef struct {
     size_t rows, capacity;
+    int columns;
     double *data;
 } shimmy_timeseries;
 
@@ -474,8 +557,9 @@ void shimmy_sim_delete(shimmy_sim *sim);
 int shimmy_sim_reset(shimmy_sim *sim, shimmy_error *err);
 
 /* Back to a given state at time t: state = (x, y, gamma, beta, x_dot, y_dot, gamma_dot,
- * beta_dot) (SHIMMY_NSTATE values); inputs back to the model's; spun up if the slip is
- * already at the spin-up threshold. */
+ * beta_dot) and for a landing model (delta, s, delta_dot, s_dot) (shimmy_sim_state_count
+ * values); inputs back to the model's; spun up if the slip is already at the spin-up
+ * threshold. */
 int shimmy_sim_reset_state(shimmy_sim *sim, double t, const double *state, shimmy_error *err);
 
 /* Called at each sample of shimmy_sim_advance with the simulation at that time; return
@@ -501,13 +585,21 @@ int shimmy_sim_step(shimmy_sim *sim, double t_limit, shimmy_error *err);
 /* Current time, s. */
 double shimmy_sim_time(const shimmy_sim *sim);
 
-/* Current state (SHIMMY_NSTATE values, the order of shimmy_sim_reset_state). */
+/* Current state (shimmy_sim_state_count values, the order of shimmy_sim_reset_state). */
 void shimmy_sim_state(const shimmy_sim *sim, double *state);
 
-/* Every time-series column at the current time (SHIMMY_NCOL values, shimmy_column_name). */
+/* Values of the state: SHIMMY_NSTATE, or SHIMMY_NSTATE_LANDING for a landing model. */
+int shimmy_sim_state_count(const shimmy_sim *sim);
+
+/* Time-series columns of the model: SHIMMY_NCOL_GEAR, or SHIMMY_NCOL for a landing model. */
+int shimmy_sim_column_count(const shimmy_sim *sim);
+
+/* Every time-series column at the current time (shimmy_sim_column_count values in the order of
+ * shimmy_column_name; a buffer of SHIMMY_NCOL always suffices). */
 int shimmy_sim_outputs(shimmy_sim *sim, double *row, shimmy_error *err);
 
-/* One output by its column name ("n_y", "F_x", ...). */
+/* One output by its column name ("n_y", "F_x", ...; a landing column of a given-load model is
+ * refused). */
 int shimmy_sim_output(shimmy_sim *sim, const char *name, double *value, shimmy_error *err);
 
 /* Index of a column name, -1 if there is none. */
@@ -519,7 +611,8 @@ double shimmy_sim_spinup_time(const shimmy_sim *sim);
 /* Inputs that may change between steps; each change restarts the integrator there. */
 typedef enum {
     SHIMMY_INPUT_SPEED = 0,      /* aircraft speed V, m/s, > 0 */
-    SHIMMY_INPUT_NORMAL_LOAD = 1 /* normal load N, N, >= 0; NaN: the model's load law again */
+    SHIMMY_INPUT_NORMAL_LOAD = 1 /* normal load N, N, >= 0; NaN: the model's load law again
+                                    (refused by a landing model: its tyre makes N) */
 } shimmy_input;
 
 /* Set an input from the current time on. */
@@ -792,6 +885,14 @@ int shimmy_write_summary_json(const char *path, const shimmy_summary *summary,
  * case (NULL: "Touchdown"). Needs gnuplot. */
 int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double spinup_time,
                                  const char *title, shimmy_error *err);
+
+/* Figures of a landing run (load = landing) written to csv_path: dir/loads.png (N, F_x, F_y
+ * against t, the peak vertical load, the spin-up drag and the spring-back marked) and
+ * dir/strut.png (stroke and tyre deflection, strut force with its air and oil parts, n_z).
+ * Needs gnuplot. */
+int shimmy_write_landing_plots(const char *dir, const char *csv_path,
+                               const shimmy_summary *summary, const char *title,
+                               shimmy_error *err);
 
 /* Open `path`.tmp for writing; pair with shimmy_file_commit or shimmy_file_abort. */
 FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err);

@@ -1,5 +1,5 @@
 /* Configuration: INI files read with inih, every key checked against the schema
- * (config_sections.c, config_tyre.c); overrides by name; checks across keys.
+ * (config_sections.c, config_tyre.c, config_landing.c); overrides by name; checks across keys.
  *
  * Messages name the file, the line, the section and key, and what was expected. Physical
  * parameters are required; numerical settings have documented defaults (docs/config.md). */
@@ -243,6 +243,11 @@ int shimmy_config_load_string(const char *text, const char *name, int need, shim
             status = sec->finish(sec, cfg, seen, err);
     }
     free(ctx);
+    if (status == SHIMMY_OK && isnan(cfg->contact.spot.N)) /* load = landing, no normal_load */
+        cfg->contact.spot.N =
+            cfg->has_landing && cfg->has_gear
+                ? (shimmy_landing_sprung_mass(cfg) + cfg->gear.m) * 9.80665
+                : 0.0;
     if (status == SHIMMY_OK) {
         gear_resolve_damping(&cfg->gear);
         status = shimmy_config_check(cfg, need, err);
@@ -339,6 +344,13 @@ static void override_alternatives(shimmy_config *cfg, const char *section, const
         if (!strcmp(key, "k_dx")) g->zeta_x = NAN_INIT;
         if (!strcmp(key, "k_dy")) g->zeta_y = NAN_INIT;
         if (!strcmp(key, "k_dgamma")) g->zeta_g = NAN_INIT;
+    } else if (!strcmp(section, "strut")) {
+        if (!strcmp(key, "orifice_area")) cfg->strut.orifice_table.n = 0;
+        if (!strcmp(key, "orifice_table")) cfg->strut.orifice_area = NAN_INIT;
+    } else if (!strcmp(section, "tyre_vertical")) {
+        if (!strcmp(key, "stiffness")) cfg->tyre_vertical.force_table.n = 0;
+        if (!strcmp(key, "force_table")) cfg->tyre_vertical.stiffness = NAN_INIT;
+        if (!strcmp(key, "damping")) cfg->tyre_vertical.damping_ratio = NAN_INIT;
     } else if (!strcmp(section, "contact")) {
         if (!strcmp(key, "semi_axis_a")) c->a_of_N.n = 0;
         if (!strcmp(key, "semi_axis_b")) c->b_of_N.n = 0;
@@ -411,6 +423,11 @@ static int override_rules(const shimmy_config *cfg, const override_notes *notes,
         return shimmy_error_set(err, SHIMMY_ECONFIG,
                                 "contact.load = table has no load_table: expected "
                                 "contact.load_table with it");
+    if (cfg->has_landing && cfg->landing.weight == SHIMMY_WEIGHT_TAKEOFF &&
+        isnan(cfg->landing.takeoff_mass))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "landing.weight = takeoff has no takeoff_mass: expected "
+                                "landing.takeoff_mass with it");
     return SHIMMY_OK;
 }
 
@@ -476,6 +493,51 @@ int shimmy_config_set_number(shimmy_config *cfg, const char *name, double value,
 /* ---------------------------------------------------------------------------------------- */
 /* Cross-key checks                                                                         */
 
+/* load = landing and the three landing sections go together; their rules across sections. */
+static int landing_check(const shimmy_config *cfg, shimmy_error *err)
+{
+    const char *f = cfg->source;
+    int landing = cfg->contact.load == SHIMMY_LOAD_LANDING && cfg->has_contact;
+    const char *names[3] = {"landing", "strut", "tyre_vertical"};
+    int has[3] = {cfg->has_landing, cfg->has_strut, cfg->has_tyre_vertical};
+    for (int i = 0; i < 3; i++) {
+        if (landing && !has[i])
+            return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                    "%s: missing section [%s]: [contact] load = landing needs "
+                                    "[landing], [strut] and [tyre_vertical]",
+                                    f, names[i]);
+        if (!landing && has[i])
+            return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                    "%s: section [%s] is given but [contact] load is not "
+                                    "'landing': expected load = landing with it, or no [%s]",
+                                    f, names[i], names[i]);
+    }
+    if (!landing)
+        return SHIMMY_OK;
+    if (!cfg->has_gear)
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s: missing section [gear]: load = landing takes the unsprung "
+                                "mass from [gear] mass",
+                                f);
+    const shimmy_strut *s = &cfg->strut;
+    if (!(s->air_volume > s->air_area * s->stroke_max))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s: [strut] air_volume = %g m^3: expected more than air_area * "
+                                "stroke_max = %g m^3 (air left at full stroke)",
+                                f, s->air_volume, s->air_area * s->stroke_max);
+    for (int i = 0; i < s->orifice_table.n; i++)
+        if (s->orifice_table.x[i] < 0)
+            return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                    "%s: [strut] orifice_table stroke %g: expected s >= 0", f,
+                                    s->orifice_table.x[i]);
+    if (!(s->air_pressure > s->atmospheric_pressure))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s: [strut] air_pressure = %g Pa: expected more than "
+                                "atmospheric_pressure = %g Pa",
+                                f, s->air_pressure, s->atmospheric_pressure);
+    return SHIMMY_OK;
+}
+
 int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err)
 {
     const char *f = cfg->source;
@@ -503,6 +565,9 @@ int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err)
                                             "%s: [contact] %s load %g: expected N >= 0", f,
                                             names[j], tabs[j]->x[i]);
     }
+    int rc = landing_check(cfg, err);
+    if (rc)
+        return rc;
     if ((need & SHIMMY_NEED_GEAR) && cfg->has_gear) {
         gear_model g;
         shimmy_error inner;

@@ -85,13 +85,14 @@ bool cfg_given(const cfg_section *sec, const cfg_seen *seen, const char *key);
 int cfg_scalar_or_table(const cfg_section *sec, const cfg_seen *seen, const char *scalar,
                         const char *table, shimmy_error *err);
 
-/* ---- the sections (config_sections.c, config_tyre.c) ---- */
+/* ---- the sections (config_sections.c, config_tyre.c, config_landing.c) ---- */
 
 extern const cfg_section shimmy_cfg_contact, shimmy_cfg_gear, shimmy_cfg_run, shimmy_cfg_tyre;
+extern const cfg_section shimmy_cfg_landing, shimmy_cfg_strut, shimmy_cfg_tyre_vertical;
 
 /* ---- config_registry.c: every section and key by name ---- */
 
-enum { CFG_NSECTIONS = 4 };
+enum { CFG_NSECTIONS = 7 };
 
 /* The sections in file order. */
 extern const cfg_section *const cfg_sections[CFG_NSECTIONS];

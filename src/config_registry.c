@@ -9,8 +9,9 @@
 #include "config_internal.h"
 #include "hash.h"
 
-const cfg_section *const cfg_sections[CFG_NSECTIONS] = {&shimmy_cfg_contact, &shimmy_cfg_gear,
-                                                        &shimmy_cfg_run, &shimmy_cfg_tyre};
+const cfg_section *const cfg_sections[CFG_NSECTIONS] = {
+    &shimmy_cfg_contact, &shimmy_cfg_gear,  &shimmy_cfg_run,          &shimmy_cfg_tyre,
+    &shimmy_cfg_landing, &shimmy_cfg_strut, &shimmy_cfg_tyre_vertical};
 
 const cfg_section *cfg_find_section(const char *name)
 {
@@ -38,7 +39,7 @@ void cfg_key_list(const cfg_section *sec, char *buf, size_t size)
 
 /* ---- the public view of the schema, built once ---- */
 
-enum { PARAM_MAX = 96 };
+enum { PARAM_MAX = 160 };
 
 static struct {
     shimmy_param param[PARAM_MAX];

@@ -9,7 +9,7 @@
 
 static const char *const pressure_names[] = {"uniform", "hertz", "power", NULL};
 static const char *const method_names[] = {"exact", "table", "pade", "ellipsoid", NULL};
-static const char *const load_names[] = {"constant", "ramp", "table", NULL};
+static const char *const load_names[] = {"constant", "ramp", "table", "landing", NULL};
 
 /* ---------------------------------------------------------------------------------------- */
 /* [contact]                                                                                */
@@ -30,8 +30,8 @@ static const cfg_key contact_keys[] = {
     {"rolling_h", CFG_DOUBLE, OFF(contact.spot.h), -1e6, 1e6, CFG_REQUIRED, NULL,
      "rolling-friction coefficient h, 1/m, with |h| a <= 1", "1/m"},
     {"normal_load", CFG_DOUBLE, OFF(contact.spot.N), 0, 1e9, 0, NULL,
-     "normal load N (final value of a ramp; with load = table the spot's nominal load, by "
-     "default the table's largest), N", "N"},
+     "normal load N (final value of a ramp; with load = table or landing the spot's nominal "
+     "load, by default the table's largest or the static load), N", "N"},
     {"regularisation", CFG_DOUBLE, OFF(contact.spot.delta), 0, 1e3, CFG_REQUIRED, NULL,
      "regularisation speed delta for v -> 0, m/s", "m/s"},
     {"method", CFG_ENUM, OFF(contact.method), 0, 0, 0, method_names, "friction method", ""},
@@ -77,6 +77,7 @@ static int contact_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_
     if (!cfg_given(sec, seen, "load"))
         c->load = SHIMMY_LOAD_CONSTANT;
     bool ramp = c->load == SHIMMY_LOAD_RAMP, table = c->load == SHIMMY_LOAD_TABLE;
+    bool landing = c->load == SHIMMY_LOAD_LANDING;
     if (ramp && !cfg_given(sec, seen, "load_initial"))
         return cfg_missing(sec, seen, "load_initial", " (load = ramp)", err);
     if (ramp && !cfg_given(sec, seen, "load_rise_time"))
@@ -87,13 +88,15 @@ static int contact_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_
         return cfg_unused(sec, seen, "load_rise_time", "is given but load is not 'ramp'", err);
     if (table && !cfg_given(sec, seen, "load_table"))
         return cfg_missing(sec, seen, "load_table", " (load = table)", err);
-    if (!table && !cfg_given(sec, seen, "normal_load"))
+    if (!table && !landing && !cfg_given(sec, seen, "normal_load"))
         return cfg_missing(sec, seen, "normal_load", "", err);
     if (table && !cfg_given(sec, seen, "normal_load")) { /* the nominal load of `shimmy contact` */
         c->spot.N = 0.0;
         for (int i = 0; i < c->load_table.n; i++)
             c->spot.N = fmax(c->spot.N, c->load_table.y[i]);
     }
+    if (landing && !cfg_given(sec, seen, "normal_load"))
+        c->spot.N = NAN_INIT; /* the static load, once [landing] is read (config.c) */
     if (!table && cfg_given(sec, seen, "load_table"))
         return cfg_unused(sec, seen, "load_table", "is given but load is not 'table'", err);
     return SHIMMY_OK;

@@ -54,6 +54,11 @@ int model_make(const shimmy_config *cfg, const shimmy_friction *friction, int an
         return shimmy_error_set(err, SHIMMY_ENOMEM, "model: out of memory");
     m->cfg = *cfg;
     m->gear = g;
+    m->landing = cfg->contact.load == SHIMMY_LOAD_LANDING;
+    if (m->landing && (rc = landing_model_init(&m->lm, &m->cfg, err)) != 0) {
+        free(m);
+        return rc;
+    }
     m->friction = friction;
     if (!friction) {
         rc = prepare_friction(cfg, any_load, &m->own, err);

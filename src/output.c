@@ -17,7 +17,12 @@ static const char *const column_names[SHIMMY_NCOL] = {
     "w",         "n_x",        "n_y",       "F_x",       "F_y",
     "M_z",       "N",          "M_y",       "x_dot",     "y_dot",
     "gamma_dot", "kinetic",    "potential", "work_aircraft",
-    "friction_dissipation",    "damping_dissipation",    "energy_residual"};
+    "friction_dissipation",    "damping_dissipation",    "energy_residual",
+    "axle_drag", "axle_side",  "axle_torque",
+    /* the landing model's */
+    "delta",     "delta_dot",  "stroke",    "stroke_dot", "strut_force",
+    "air_force", "oil_force",  "stop_force", "bearing_force", "n_z",
+    "rolling_radius", "strut_dissipation", "tyre_dissipation"};
 
 const char *shimmy_column_name(int column)
 {
@@ -41,7 +46,8 @@ int shimmy_write_timeseries_csv(const char *path, const shimmy_timeseries *ts, s
     FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
     if (!f)
         return err ? err->status : SHIMMY_EIO;
-    for (int c = 0; c < SHIMMY_NCOL; c++)
+    const int ncol = ts->columns == SHIMMY_NCOL ? SHIMMY_NCOL : SHIMMY_NCOL_GEAR;
+    for (int c = 0; c < ncol; c++)
         fprintf(f, "%s%s", c ? "," : "", column_names[c]);
     fputc('\n', f);
     /* rows are formatted into a block and written by the block: printf's exact conversion
@@ -55,8 +61,8 @@ int shimmy_write_timeseries_csv(const char *path, const shimmy_timeseries *ts, s
             ok = fwrite(block, 1, used, f) == used;
             used = 0;
         }
-        const double *row = ts->data + r * SHIMMY_NCOL;
-        for (int c = 0; c < SHIMMY_NCOL; c++) {
+        const double *row = ts->data + r * (size_t)ncol;
+        for (int c = 0; c < ncol; c++) {
             if (c)
                 block[used++] = ',';
             used += fmt_double(row[c], block + used);

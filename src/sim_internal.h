@@ -16,9 +16,13 @@
 #include <sundials/sundials_types.h>
 
 #include "gear_internal.h"
+#include "landing_internal.h"
 
 enum { NSIM_STATE = 11 }; /* q, qd, then work of the aircraft, friction and damping dissipation */
 enum { SIM_E_AIRCRAFT = 8, SIM_E_FRICTION = 9, SIM_E_DAMPING = 10 };
+/* A landing model goes on: tyre deflection, stroke, their rates, strut and tyre dissipation. */
+enum { SIM_DELTA = 11, SIM_STROKE = 12, SIM_DELTA_DOT = 13, SIM_STROKE_DOT = 14,
+       SIM_E_STRUT = 15, SIM_E_TYRE = 16, NSIM_MAX = 17 };
 
 /* Spin-up ends when the slip w first falls to max(delta, SIM_SPINUP_SLIP_RATIO V). */
 #define SIM_SPINUP_SLIP_RATIO 1e-3
@@ -27,6 +31,10 @@ enum { SIM_E_AIRCRAFT = 8, SIM_E_FRICTION = 9, SIM_E_DAMPING = 10 };
  * counters and the cache of the last friction evaluation. */
 typedef struct {
     gear_model gear;
+    int n;                  /* states: NSIM_STATE, or NSIM_MAX with the landing model */
+    int landing;            /* N(t) from the tyre of lm */
+    landing_model lm;
+    int root_spinup;        /* the spin-up root is among the roots (not yet spun up) */
     const shimmy_contact_config *contact;
     const shimmy_friction *friction;
     double V;               /* aircraft speed (an input) */
@@ -37,17 +45,26 @@ typedef struct {
     double spin_shift;      /* CVODE's state holds betad - spin_shift (V/R; 0 in tests) */
     long n_friction, n_jac; /* friction evaluations, Jacobian evaluations of the integrator */
     int last_valid;         /* last friction evaluation, reused by the Jacobian */
-    double last_t, last_s[NSIM_STATE];
+    double last_t, last_s[NSIM_MAX];
     shimmy_contact_load last_spot_load;
 } sim_data;
+
+/* Loads of one state: the gear's and, with the landing model, the vertical system's. */
+typedef struct {
+    gear_kinematics k;
+    gear_load load;
+    landing_forces v;
+    double R; /* rolling radius */
+} sim_loads;
 
 /* Fill sd for cfg with a prepared friction law (may be NULL here; then set sd->friction). */
 int sim_setup(sim_data *sd, const shimmy_config *cfg, const shimmy_friction *friction,
               shimmy_error *err);
 
-/* The same with the gear's constants computed already (a model's). */
-void sim_setup_gear(sim_data *sd, const gear_model *gear, const shimmy_config *cfg,
-                    const shimmy_friction *friction);
+/* The same with the gear's (and the landing model's, NULL for none) constants computed
+ * already (a model's). */
+void sim_setup_gear(sim_data *sd, const gear_model *gear, const landing_model *lm,
+                    const shimmy_config *cfg, const shimmy_friction *friction);
 
 /* Set speed and load input: the derived constants (spot, spin-up slip, shift) follow. */
 void sim_set_inputs(sim_data *sd, double V, double N_input);
@@ -57,21 +74,36 @@ void sim_spot(const sim_data *sd, double t, shimmy_spot *spot);
 
 /* Kinematics, loads and accelerations at (t, s) for the integrator (counted, cached);
  * non-zero if M(q) is not positive definite. */
-int sim_eval(sim_data *sd, double t, const double *s, gear_kinematics *k, gear_load *load,
-             double qdd[SHIMMY_NQ]);
+int sim_eval(sim_data *sd, double t, const double *s, sim_loads *l, double qdd[SHIMMY_NQ]);
 
 /* The same for outputs: sd untouched. */
-int sim_eval_at(const sim_data *sd, double t, const double *s, gear_kinematics *k,
-                gear_load *load, double qdd[SHIMMY_NQ]);
+int sim_eval_at(const sim_data *sd, double t, const double *s, sim_loads *l,
+                double qdd[SHIMMY_NQ]);
 
-/* Rates of the work of the aircraft, the friction dissipation and the damping dissipation. */
-void sim_energy_rates(const sim_data *sd, const double *s, const gear_kinematics *k,
-                      const gear_load *load, double rate[3]);
+/* Rates of the energy integrals (the states from SIM_E_AIRCRAFT on): work of the aircraft,
+ * friction and damping dissipation, and with the landing model strut and tyre dissipation. */
+void sim_energy_rates(const sim_data *sd, const double *s, const sim_loads *l, double *rate);
 
-/* Jacobian of the right-hand side at (t, s), dense; energy rows zero (modified Newton). */
-int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_STATE][NSIM_STATE]);
+/* Energy residual of a physical state: the energy now, less the work done on the system,
+ * plus what it dissipated, less e0 (zero to solver tolerance). */
+double sim_energy_residual(const sim_data *sd, const double *s, double e0);
 
-/* CVODE's callbacks (user data: a sim_data): right-hand side, Jacobian, spin-up root. */
+/* The energy that counts in the residual at a state (gear T' + U, the vertical system's). */
+double sim_energy(const sim_data *sd, const double *s);
+
+/* Slip w of a state (its rolling radius). */
+double sim_slip(const sim_data *sd, const double *s);
+
+/* Jacobian of the right-hand side at (t, s), dense, sd->n square; energy rows zero
+ * (modified Newton). */
+int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MAX][NSIM_MAX]);
+
+/* Roots: the spin-up (while root_spinup), then with the landing model the tyre touching or
+ * leaving the runway (delta = 0) and the strut reaching s_max. */
+int sim_root_count(const sim_data *sd);
+void sim_root_directions(const sim_data *sd, int *dir);
+
+/* CVODE's callbacks (user data: a sim_data): right-hand side, Jacobian, the roots. */
 int sim_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user);
 int sim_cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
                   N_Vector t2, N_Vector t3);
@@ -90,6 +122,8 @@ enum { OP_ADVANCE = 1, OP_STEP = 2 };
 struct shimmy_model {
     shimmy_config cfg;
     gear_model gear; /* the gear's constants, computed once */
+    int landing;
+    landing_model lm; /* the vertical system's, with load = landing */
     const shimmy_friction *friction;
     shimmy_friction *own;
     unsigned long long fingerprint;
@@ -104,9 +138,11 @@ typedef struct {
 
 /* Everything of a simulation that a restart fixes, and counters carried across restarts. */
 typedef struct {
-    double t, s[NSIM_STATE];
+    double t, s[NSIM_MAX];
     double V, N_input, t_spinup, e0;
     int32_t spun_up, pad;
+    double t_liftoff;             /* the tyre first left the runway (NaN: not yet) */
+    int64_t liftoffs, bottomings; /* the tyre left the runway, the strut reached s_max */
     int64_t done[3];          /* steps, rhs and Jacobian evaluations of earlier integrators */
     int64_t n_friction, n_jac, n_out;
 } sim_point;

@@ -1,6 +1,8 @@
 /* The equations of a touchdown as CVODE integrates them: the gear of gear.c (docs/model.md §3)
  * with the contact loads of the friction engine at the spot of the spot laws, three energy
- * integrals for the balance, the analytic Jacobian, and the spin-up root. */
+ * integrals for the balance, the analytic Jacobian, and the spin-up root; with the landing
+ * model (landing.c) the vertical system under the gear, whose tyre makes N, two more energy
+ * integrals and the roots of lift-off and bottoming. */
 #include <math.h>
 #include <string.h>
 
@@ -12,11 +14,16 @@
 
 enum { X = SHIMMY_X, Y = SHIMMY_Y, G = SHIMMY_GAMMA, B = SHIMMY_BETA, NQ = SHIMMY_NQ };
 
-void sim_setup_gear(sim_data *sd, const gear_model *gear, const shimmy_config *cfg,
-                    const shimmy_friction *friction)
+void sim_setup_gear(sim_data *sd, const gear_model *gear, const landing_model *lm,
+                    const shimmy_config *cfg, const shimmy_friction *friction)
 {
     memset(sd, 0, sizeof *sd);
     sd->gear = *gear;
+    sd->n = lm ? NSIM_MAX : NSIM_STATE;
+    sd->landing = lm != NULL;
+    if (lm)
+        sd->lm = *lm;
+    sd->root_spinup = 1;
     sd->contact = &cfg->contact;
     sd->friction = friction;
     sim_set_inputs(sd, cfg->run.V, NAN);
@@ -26,9 +33,13 @@ int sim_setup(sim_data *sd, const shimmy_config *cfg, const shimmy_friction *fri
               shimmy_error *err)
 {
     gear_model gear;
+    landing_model lm;
+    int landing = cfg->contact.load == SHIMMY_LOAD_LANDING;
     int status = gear_model_init(&gear, &cfg->gear, err);
+    if (!status && landing)
+        status = landing_model_init(&lm, cfg, err);
     if (!status)
-        sim_setup_gear(sd, &gear, cfg, friction);
+        sim_setup_gear(sd, &gear, landing ? &lm : NULL, cfg, friction);
     return status;
 }
 
@@ -37,8 +48,10 @@ void sim_set_inputs(sim_data *sd, double V, double N_input)
     const shimmy_contact_config *c = sd->contact;
     sd->V = V;
     sd->N_input = N_input;
-    sd->spot_varies = isnan(N_input) && spot_laws_vary(c);
-    if (isnan(N_input))
+    sd->spot_varies = isnan(N_input) && spot_laws_vary(c) && !sd->landing;
+    if (sd->landing)
+        spot_at_load(c, 0.0, &sd->spot);
+    else if (isnan(N_input))
         shimmy_spot_at(c, 0.0, &sd->spot);
     else
         spot_at_load(c, N_input, &sd->spot);
@@ -59,76 +72,134 @@ double sim_spinup_slip(const shimmy_config *cfg)
     return fmax(cfg->contact.spot.delta, SIM_SPINUP_SLIP_RATIO * cfg->run.V);
 }
 
+/* The gear of a state: the model's, with the rolling radius of the tyre's deflection. */
+static const gear_model *gear_at(const sim_data *sd, const double *s, gear_model *tmp)
+{
+    if (!sd->landing)
+        return &sd->gear;
+    *tmp = sd->gear;
+    tmp->R = landing_rolling_radius(&sd->lm, s[SIM_DELTA]);
+    return tmp;
+}
+
+double sim_slip(const sim_data *sd, const double *s)
+{
+    gear_model tmp;
+    return gear_slip(gear_at(sd, s, &tmp), sd->V, s + NQ);
+}
+
+/* The spot of a state at time t: the load law's, or the tyre's load. */
+static void spot_of_state(const sim_data *sd, double t, const double *s, shimmy_spot *spot)
+{
+    if (sd->landing) {
+        double delta = s[SIM_DELTA], Ft = landing_tyre_force(&sd->lm, delta);
+        double N = delta > 0 ? fmax(0.0, Ft + sd->lm.ct * s[SIM_DELTA_DOT]) : 0.0;
+        spot_at_load(sd->contact, N, spot);
+    } else {
+        sim_spot(sd, t, spot);
+    }
+}
+
 /* The loads and accelerations of one state at a given spot. */
 static int eval_spot(const sim_data *sd, const shimmy_spot *spot, const double *s,
-                     gear_kinematics *k, shimmy_contact_load *sl, gear_load *load,
-                     double qdd[NQ])
+                     sim_loads *l, shimmy_contact_load *sl, double qdd[NQ])
 {
     const double *q = s, *qd = s + NQ;
     double Q[NQ];
-    gear_contact_kinematics(&sd->gear, sd->V, q, qd, k);
-    shimmy_friction_eval(sd->friction, spot, k->v1, k->v2, k->omega, sl);
-    gear_load_from_spot(k, sl, load);
-    gear_generalized_forces(&sd->gear, load, Q);
-    return gear_accelerations(&sd->gear, q, qd, Q, qdd);
+    gear_model tmp;
+    const gear_model *g = gear_at(sd, s, &tmp);
+    l->R = g->R;
+    gear_contact_kinematics(g, sd->V, q, qd, &l->k);
+    shimmy_friction_eval(sd->friction, spot, l->k.v1, l->k.v2, l->k.omega, sl);
+    gear_load_from_spot(&l->k, sl, &l->load);
+    gear_generalized_forces(g, &l->load, Q);
+    if (sd->landing)
+        landing_forces_at(&sd->lm, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
+                          s[SIM_STROKE_DOT], hypot(l->load.Fx, l->load.Fy), &l->v);
+    return gear_accelerations(g, q, qd, Q, qdd);
 }
 
-int sim_eval(sim_data *sd, double t, const double *s, gear_kinematics *k, gear_load *load,
-             double qdd[NQ])
+int sim_eval(sim_data *sd, double t, const double *s, sim_loads *l, double qdd[NQ])
 {
     shimmy_contact_load sl;
-    if (sd->spot_varies)
-        shimmy_spot_at(sd->contact, t, &sd->spot);
-    int rc = eval_spot(sd, &sd->spot, s, k, &sl, load, qdd);
+    if (sd->spot_varies || sd->landing)
+        spot_of_state(sd, t, s, &sd->spot);
+    int rc = eval_spot(sd, &sd->spot, s, l, &sl, qdd);
     sd->n_friction++;
     sd->last_t = t;
-    memcpy(sd->last_s, s, sizeof sd->last_s);
+    memcpy(sd->last_s, s, (size_t)sd->n * sizeof *s);
     sd->last_spot_load = sl;
     sd->last_valid = 1;
     return rc;
 }
 
-int sim_eval_at(const sim_data *sd, double t, const double *s, gear_kinematics *k,
-                gear_load *load, double qdd[NQ])
+int sim_eval_at(const sim_data *sd, double t, const double *s, sim_loads *l, double qdd[NQ])
 {
     shimmy_spot spot;
     shimmy_contact_load sl;
-    sim_spot(sd, t, &spot);
-    return eval_spot(sd, &spot, s, k, &sl, load, qdd);
+    spot_of_state(sd, t, s, &spot);
+    return eval_spot(sd, &spot, s, l, &sl, qdd);
 }
 
 /* Energy rates: work of the aircraft on the gear (-V Fx), friction dissipation (minus the
  * power of all contact loads in the runway frame, rolling resistance included), damping. */
-void sim_energy_rates(const sim_data *sd, const double *s, const gear_kinematics *k,
-                      const gear_load *load, double rate[3])
+void sim_energy_rates(const sim_data *sd, const double *s, const sim_loads *l, double *rate)
 {
     const double *qd = s + NQ;
+    const gear_load *load = &l->load;
+    const gear_kinematics *k = &l->k;
     rate[0] = -sd->V * load->Fx;
     rate[1] = -(load->Fx * k->vcx + load->Fy * k->vcy + load->Mz * k->omega + load->My * qd[B]);
     rate[2] = gear_damping_power(&sd->gear, qd);
+    if (sd->landing)
+        landing_dissipation(&sd->lm, &l->v, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
+                            s[SIM_STROKE_DOT], &rate[SIM_E_STRUT - SIM_E_AIRCRAFT],
+                            &rate[SIM_E_TYRE - SIM_E_AIRCRAFT]);
+}
+
+double sim_energy(const sim_data *sd, const double *s)
+{
+    double e = gear_kinetic(&sd->gear, s, s + NQ) + gear_potential(&sd->gear, s);
+    if (sd->landing)
+        e += landing_energy(&sd->lm, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
+                            s[SIM_STROKE_DOT]);
+    return e;
+}
+
+double sim_energy_residual(const sim_data *sd, const double *s, double e0)
+{
+    double r = sim_energy(sd, s) - s[SIM_E_AIRCRAFT] + s[SIM_E_FRICTION] + s[SIM_E_DAMPING] - e0;
+    if (sd->landing)
+        r += s[SIM_E_STRUT] + s[SIM_E_TYRE];
+    return r;
 }
 
 /* CVODE integrates u = betad - V/R in place of betad: after spin-up u is small and its error
  * is held by atol, where an error of rtol betad would be of the order of delta in the slip. */
 void sim_to_physical(const sim_data *sd, const double *cv, double *s)
 {
-    memcpy(s, cv, NSIM_STATE * sizeof *s);
+    memcpy(s, cv, (size_t)sd->n * sizeof *s);
     s[NQ + B] += sd->spin_shift;
 }
 
 int sim_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 {
     sim_data *sd = user;
-    double s[NSIM_STATE];
+    double s[NSIM_MAX];
     sim_to_physical(sd, N_VGetArrayPointer(y), s);
     double *f = N_VGetArrayPointer(ydot);
-    gear_kinematics k;
-    gear_load load;
+    sim_loads l;
     for (int i = 0; i < NQ; i++)
         f[i] = s[NQ + i];
-    if (sim_eval(sd, t, s, &k, &load, f + NQ) != 0)
+    if (sim_eval(sd, t, s, &l, f + NQ) != 0)
         return 1; /* recoverable: CVODE retries with a smaller step */
-    sim_energy_rates(sd, s, &k, &load, f + 2 * NQ);
+    sim_energy_rates(sd, s, &l, f + 2 * NQ);
+    if (sd->landing) {
+        f[SIM_DELTA] = s[SIM_DELTA_DOT];
+        f[SIM_STROKE] = s[SIM_STROKE_DOT];
+        f[SIM_DELTA_DOT] = l.v.dd_acc;
+        f[SIM_STROKE_DOT] = l.v.ds_acc;
+    }
     return 0;
 }
 
@@ -157,31 +228,36 @@ static void friction_jacobian(sim_data *sd, const gear_kinematics *k,
 
 /* Loads at (t, s), reusing the rhs just computed there (CVODE evaluates f(t, y) before the
  * Jacobian); sd->spot is the spot at t afterwards. */
-static int jacobian_point(sim_data *sd, double t, const double *s, gear_kinematics *k,
-                          gear_load *load, shimmy_contact_load *sl, double qdd[NQ])
+static int jacobian_point(sim_data *sd, double t, const double *s, sim_loads *l,
+                          shimmy_contact_load *sl, double qdd[NQ])
 {
-    const gear_model *g = &sd->gear;
     const double *q = s, *qd = s + NQ;
-    if (!(sd->last_valid && sd->last_t == t && memcmp(sd->last_s, s, sizeof sd->last_s) == 0)) {
-        int rc = sim_eval(sd, t, s, k, load, qdd);
+    if (!(sd->last_valid && sd->last_t == t &&
+          memcmp(sd->last_s, s, (size_t)sd->n * sizeof *s) == 0)) {
+        int rc = sim_eval(sd, t, s, l, qdd);
         *sl = sd->last_spot_load;
         return rc;
     }
-    if (sd->spot_varies)
-        shimmy_spot_at(sd->contact, t, &sd->spot);
-    gear_contact_kinematics(g, sd->V, q, qd, k);
+    if (sd->spot_varies || sd->landing)
+        spot_of_state(sd, t, s, &sd->spot);
+    gear_model tmp;
+    const gear_model *g = gear_at(sd, s, &tmp);
+    l->R = g->R;
+    gear_contact_kinematics(g, sd->V, q, qd, &l->k);
     *sl = sd->last_spot_load;
-    gear_load_from_spot(k, sl, load);
+    gear_load_from_spot(&l->k, sl, &l->load);
+    if (sd->landing)
+        landing_forces_at(&sd->lm, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
+                          s[SIM_STROKE_DOT], hypot(l->load.Fx, l->load.Fy), &l->v);
     double Q[NQ];
-    gear_generalized_forces(g, load, Q);
+    gear_generalized_forces(g, &l->load, Q);
     return gear_accelerations(g, q, qd, Q, qdd);
 }
 
 /* Columns of the contact loads' generalised forces in (gamma, xd, yd, gd, bd). */
-static void contact_columns(const sim_data *sd, const gear_kinematics *k, const gear_load *load,
-                            double JL[3][3], double J[NSIM_STATE][NSIM_STATE])
+static void contact_columns(const gear_model *g, const gear_kinematics *k, const gear_load *load,
+                            double JL[3][3], double J[NSIM_MAX][NSIM_MAX])
 {
-    const gear_model *g = &sd->gear;
     double c = k->cos_psi, sn = k->sin_psi;
     /* d(v1, v2, omega)/d s_j and dpsi/d s_j for the columns that matter */
     int cols[5] = {G, NQ + X, NQ + Y, NQ + G, NQ + B};
@@ -216,7 +292,7 @@ static void contact_columns(const sim_data *sd, const gear_kinematics *k, const 
 
 /* Stiffness, damping, velocity products h, and dM/dgamma qdd. */
 static void gear_columns(const gear_model *g, const double *qd, const double qdd[NQ],
-                         double J[NSIM_STATE][NSIM_STATE])
+                         double J[NSIM_MAX][NSIM_MAX])
 {
     J[NQ + X][X] -= g->cx;
     J[NQ + Y][Y] -= g->cy;
@@ -236,23 +312,59 @@ static void gear_columns(const gear_model *g, const double *qd, const double qdd
     J[NQ + G][G] -= g->sgb * qdd[B];
 }
 
-int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_STATE][NSIM_STATE])
+/* Columns of the vertical states by forward differences: the gear rows through the tyre's
+ * load and the rolling radius (delta, delta_dot), the vertical rows through every force law.
+ * The vertical rows' dependence on the gear (bearing friction) is left out: modified Newton. */
+static int landing_columns(sim_data *sd, double t, const double *s, const sim_loads *l0,
+                           const double qdd0[NQ], double J[NSIM_MAX][NSIM_MAX])
 {
-    const gear_model *g = &sd->gear;
-    gear_kinematics k;
-    gear_load load;
+    static const int cols[4] = {SIM_DELTA, SIM_STROKE, SIM_DELTA_DOT, SIM_STROKE_DOT};
+    J[SIM_DELTA][SIM_DELTA_DOT] = 1.0;
+    J[SIM_STROKE][SIM_STROKE_DOT] = 1.0;
+    double Fh = hypot(l0->load.Fx, l0->load.Fy);
+    for (int n = 0; n < 4; n++) {
+        int j = cols[n];
+        double sp[NSIM_MAX];
+        memcpy(sp, s, (size_t)sd->n * sizeof *s);
+        double scale = j == SIM_DELTA || j == SIM_STROKE ? 1e-3 : 1e-2;
+        double h = 1e-7 * (fabs(s[j]) + scale);
+        sp[j] += h;
+        h = sp[j] - s[j];
+        landing_forces v;
+        if (j == SIM_DELTA || j == SIM_DELTA_DOT) {
+            sim_loads lp;
+            double qdd[NQ];
+            if (sim_eval_at(sd, t, sp, &lp, qdd) != 0)
+                return 1;
+            sd->n_friction++;
+            for (int i = 0; i < NQ; i++)
+                J[NQ + i][j] = (qdd[i] - qdd0[i]) / h;
+        }
+        landing_forces_at(&sd->lm, sp[SIM_DELTA], sp[SIM_STROKE], sp[SIM_DELTA_DOT],
+                          sp[SIM_STROKE_DOT], Fh, &v);
+        J[SIM_DELTA_DOT][j] = (v.dd_acc - l0->v.dd_acc) / h;
+        J[SIM_STROKE_DOT][j] = (v.ds_acc - l0->v.ds_acc) / h;
+    }
+    return 0;
+}
+
+int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MAX][NSIM_MAX])
+{
+    sim_loads l;
     shimmy_contact_load sl;
     double qdd[NQ];
-    for (int i = 0; i < NSIM_STATE; i++)
-        for (int j = 0; j < NSIM_STATE; j++)
+    for (int i = 0; i < sd->n; i++)
+        for (int j = 0; j < sd->n; j++)
             J[i][j] = 0.0;
     for (int i = 0; i < NQ; i++)
         J[i][NQ + i] = 1.0;
-    if (jacobian_point(sd, t, s, &k, &load, &sl, qdd) != 0)
+    if (jacobian_point(sd, t, s, &l, &sl, qdd) != 0)
         return 1;
+    gear_model tmp;
+    const gear_model *g = gear_at(sd, s, &tmp);
     double JL[3][3];
-    friction_jacobian(sd, &k, &sl, JL);
-    contact_columns(sd, &k, &load, JL, J);
+    friction_jacobian(sd, &l.k, &sl, JL);
+    contact_columns(g, &l.k, &l.load, JL, J);
     gear_columns(g, s + NQ, qdd, J);
     /* rows of qdd = M^-1 (d r / d s) */
     for (int j = 0; j < 2 * NQ; j++) {
@@ -262,6 +374,8 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_ST
         for (int i = 0; i < NQ; i++)
             J[NQ + i][j] = col[i];
     }
+    if (sd->landing && landing_columns(sd, t, s, &l, qdd, J) != 0)
+        return 1;
     /* energy rows are left zero: they feed nothing back, so Newton converges on them in one
      * step whatever their rows are (a modified Newton, exact on the gear rows). */
     return 0;
@@ -275,14 +389,14 @@ int sim_cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *us
     (void)t2;
     (void)t3;
     sim_data *sd = user;
-    double J[NSIM_STATE][NSIM_STATE];
+    double J[NSIM_MAX][NSIM_MAX];
     sd->n_jac++;
-    double s[NSIM_STATE];
+    double s[NSIM_MAX];
     sim_to_physical(sd, N_VGetArrayPointer(y), s);
     if (sim_jacobian_dense(sd, t, s, J) != 0)
         return 1;
-    for (int i = 0; i < NSIM_STATE; i++)
-        for (int j = 0; j < NSIM_STATE; j++)
+    for (int i = 0; i < sd->n; i++)
+        for (int j = 0; j < sd->n; j++)
             SM_ELEMENT_D(Jm, i, j) = J[i][j];
     return 0;
 }
@@ -294,8 +408,31 @@ int sim_cvode_root(sunrealtype t, N_Vector y, sunrealtype *gout, void *user)
 {
     (void)t;
     sim_data *sd = user;
-    double s[NSIM_STATE];
+    double s[NSIM_MAX];
     sim_to_physical(sd, N_VGetArrayPointer(y), s);
-    gout[0] = gear_slip(&sd->gear, sd->V, s + NQ) - sd->delta_root;
+    int n = 0;
+    if (sd->root_spinup)
+        gout[n++] = sim_slip(sd, s) - sd->delta_root;
+    if (sd->landing) {
+        gout[n++] = s[SIM_DELTA];
+        gout[n++] = s[SIM_STROKE] - sd->lm.smax;
+    }
     return 0;
+}
+
+int sim_root_count(const sim_data *sd)
+{
+    return (sd->root_spinup ? 1 : 0) + (sd->landing ? 2 : 0);
+}
+
+/* The slip falls to the threshold; the tyre touches or leaves; the strut reaches s_max. */
+void sim_root_directions(const sim_data *sd, int *dir)
+{
+    int n = 0;
+    if (sd->root_spinup)
+        dir[n++] = -1;
+    if (sd->landing) {
+        dir[n++] = 0;
+        dir[n++] = 1;
+    }
 }

@@ -36,7 +36,7 @@ int shimmy_sim_save(const shimmy_sim *sim, void *buf, size_t size, size_t *writt
     save_head h;
     memset(&h, 0, sizeof h);
     memcpy(h.magic, SAVE_MAGIC, 8);
-    h.version = 1;
+    h.version = 2;
     h.fingerprint = sim->model->fingerprint;
     h.nops = sim->nops;
     h.base = sim->base;
@@ -79,7 +79,7 @@ int shimmy_sim_restore(shimmy_sim *sim, const void *buf, size_t size, shimmy_err
                                 "restore: %zu bytes: expected a state saved by shimmy_sim_save",
                                 size);
     memcpy(&h, buf, sizeof h);
-    if (memcmp(h.magic, SAVE_MAGIC, 8) != 0 || h.version != 1 ||
+    if (memcmp(h.magic, SAVE_MAGIC, 8) != 0 || h.version != 2 ||
         h.nops > (size - sizeof h) / sizeof(sim_op) || size != sizeof h + h.nops * sizeof(sim_op))
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "restore: not a state saved by shimmy_sim_save of this version "

@@ -1,6 +1,7 @@
 /* The simulation of a touchdown: all that changes while a model (model.c) stays read-only,
  * over CVODE (BDF, the project's dense kernels, the analytic Jacobian of sim_rhs.c, the
- * spin-up root). Reset, advance, step, outputs, inputs; save and restore in sim_save.c.
+ * spin-up root, with the landing model the roots of lift-off and bottoming). Reset, advance,
+ * step, outputs, inputs; save and restore in sim_save.c.
  *
  * Save and restore: CVODE's public API can neither read nor write its whole memory (the
  * Nordsieck history, step size and order, the linear solver's saved Jacobian), so a saved
@@ -41,14 +42,18 @@ static void silent(int code, const char *module, const char *function, char *msg
 static int solver_failure(const shimmy_sim *sim, int flag, shimmy_error *err)
 {
     const double *s = sim->now.s;
-    char *name = CVodeGetReturnFlagName(flag);
+    char *name = CVodeGetReturnFlagName(flag), vertical[200] = "";
+    if (sim->sd.landing)
+        snprintf(vertical, sizeof vertical,
+                 ", tyre deflection %.6g m, stroke %.6g m, their rates %.6g, %.6g m/s",
+                 s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT], s[SIM_STROKE_DOT]);
     int st = shimmy_error_set(
         err, SHIMMY_ESOLVER,
         "CVODE failed at t = %.9g s: %s (%d); state x = %.6g m, y = %.6g m, gamma = %.6g rad, "
         "xdot = %.6g m/s, ydot = %.6g m/s, gammadot = %.6g rad/s, betadot = %.6g rad/s, "
-        "slip w = %.6g m/s",
+        "slip w = %.6g m/s%s",
         sim->now.t, name ? name : "?", flag, s[X], s[Y], s[G], s[NQ + X], s[NQ + Y], s[NQ + G],
-        s[NQ + B], gear_slip(&sim->sd.gear, sim->sd.V, s + NQ));
+        s[NQ + B], sim_slip(&sim->sd, s), vertical);
     free(name);
     return st;
 }
@@ -90,6 +95,20 @@ void integrator_free(shimmy_sim *sim)
     sim->y = sim->abstol = NULL;
 }
 
+/* The roots of the simulation as it is now (sim_root_count). */
+static int roots_init(shimmy_sim *sim)
+{
+    int n = sim_root_count(&sim->sd), dir[3];
+    int flag = CVodeRootInit(sim->mem, n, n ? sim_cvode_root : NULL);
+    if (!flag && n) {
+        sim_root_directions(&sim->sd, dir);
+        flag = CVodeSetRootDirection(sim->mem, dir);
+    }
+    if (!flag && n)
+        flag = CVodeSetNoInactiveRootWarn(sim->mem);
+    return flag;
+}
+
 /* CVODE's options, all set afresh at every start: a restart is the same whatever came before. */
 static int integrator_options(shimmy_sim *sim)
 {
@@ -110,14 +129,8 @@ static int integrator_options(shimmy_sim *sim)
         flag = CVodeSetMaxNumSteps(mem, SIM_MAX_STEPS);
     if (!flag && run->max_step > 0)
         flag = CVodeSetMaxStep(mem, run->max_step);
-    int rootdir = -1;
-    if (!flag && !sim->now.spun_up) {
-        flag = CVodeRootInit(mem, 1, sim_cvode_root);
-        if (!flag)
-            flag = CVodeSetRootDirection(mem, &rootdir);
-        if (!flag)
-            flag = CVodeSetNoInactiveRootWarn(mem);
-    }
+    if (!flag)
+        flag = roots_init(sim);
     return flag;
 }
 
@@ -128,10 +141,12 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     integrator_free(sim);
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
     sim->sd.spin_shift = sim->now.V / cfg->gear.R;
-    sim->y = N_VNew_Serial(NSIM_STATE, sim->ctx);
-    sim->abstol = N_VNew_Serial(NSIM_STATE, sim->ctx);
+    sim->sd.root_spinup = !sim->now.spun_up;
+    const int n = sim->sd.n;
+    sim->y = N_VNew_Serial(n, sim->ctx);
+    sim->abstol = N_VNew_Serial(n, sim->ctx);
     sim->mem = CVodeCreate(CV_BDF, sim->ctx);
-    sim->A = SUNDenseMatrix(NSIM_STATE, NSIM_STATE, sim->ctx);
+    sim->A = SUNDenseMatrix(n, n, sim->ctx);
     if (sim->A)
         sim->LS = sim_kernels_dense_solver(sim->A, sim->ctx);
     if (!sim->y || !sim->abstol || !sim->mem || !sim->A || !sim->LS) {
@@ -143,13 +158,18 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     sim_kernels_vector(sim->abstol);
     sim_kernels_matrix(sim->A);
     double *cv = N_VGetArrayPointer(sim->y);
-    memcpy(cv, sim->now.s, sizeof sim->now.s);
+    memcpy(cv, sim->now.s, (size_t)n * sizeof *cv);
     cv[NQ + B] -= sim->sd.spin_shift;
-    /* energies: their absolute tolerance at rtol times the energy of the spun-up wheel */
+    /* energies: their absolute tolerance at rtol times the energy of the spun-up wheel (or of
+     * the sinking aircraft, if larger) */
     double e_ref = 0.5 * cfg->gear.Jy0 * pow(sim->now.V / cfg->gear.R, 2) + 1.0;
+    if (sim->sd.landing)
+        e_ref = fmax(e_ref, 0.5 * sim->sd.lm.M * pow(sim->sd.lm.v_sink, 2));
     double *at = N_VGetArrayPointer(sim->abstol);
-    for (int i = 0; i < NSIM_STATE; i++)
-        at[i] = i < 2 * NQ ? cfg->run.atol : cfg->run.rtol * e_ref;
+    for (int i = 0; i < n; i++) {
+        int energy = (i >= 2 * NQ && i < NSIM_STATE) || i >= SIM_E_STRUT;
+        at[i] = energy ? cfg->run.rtol * e_ref : cfg->run.atol;
+    }
     int flag = integrator_options(sim);
     if (flag) {
         sim->failed = 1;
@@ -170,11 +190,30 @@ static void take_state(shimmy_sim *sim, double t)
     sim_to_physical(&sim->sd, N_VGetArrayPointer(sim->y), sim->now.s);
 }
 
-static void spun_up_at(shimmy_sim *sim, double t)
+/* A root was found at t: which (CVODE's root info, in the order of sim_cvode_root). */
+static int on_roots(shimmy_sim *sim, double t)
 {
-    sim->now.spun_up = 1;
-    sim->now.t_spinup = t;
-    CVodeRootInit(sim->mem, 0, NULL);
+    int info[3] = {0, 0, 0}, n = 0, flag = CVodeGetRootInfo(sim->mem, info);
+    if (flag)
+        return flag;
+    int spun = 0;
+    if (sim->sd.root_spinup)
+        spun = info[n++] != 0;
+    if (sim->sd.landing) {
+        if (info[n] < 0) { /* delta falls through 0: the tyre leaves the runway */
+            if (sim->now.liftoffs++ == 0)
+                sim->now.t_liftoff = t;
+        }
+        if (info[n + 1] > 0)
+            sim->now.bottomings++;
+    }
+    if (spun) {
+        sim->now.spun_up = 1;
+        sim->now.t_spinup = t;
+        sim->sd.root_spinup = 0;
+        return roots_init(sim);
+    }
+    return 0;
 }
 
 /* ============================================================================ simulation */
@@ -186,7 +225,8 @@ int shimmy_sim_make(const shimmy_model *model, shimmy_sim **out, shimmy_error *e
     if (!sim)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "simulation: out of memory");
     sim->model = model;
-    sim_setup_gear(&sim->sd, &model->gear, &model->cfg, model->friction);
+    sim_setup_gear(&sim->sd, &model->gear, model->landing ? &model->lm : NULL, &model->cfg,
+                   model->friction);
     int rc = SHIMMY_OK;
     if (SUNContext_Create(NULL, &sim->ctx) != 0)
         rc = shimmy_error_set(err, SHIMMY_ENOMEM, "SUNContext_Create failed");
@@ -225,23 +265,28 @@ static int reset_to(shimmy_sim *sim, double t, const double *state, shimmy_error
     sim->sd.n_friction = sim->sd.n_jac = 0;
     sim->now.t = t;
     memcpy(sim->now.s, state, SHIMMY_NSTATE * sizeof *state);
+    if (sim->sd.landing)
+        memcpy(sim->now.s + SIM_DELTA, state + SHIMMY_NSTATE,
+               (SHIMMY_NSTATE_LANDING - SHIMMY_NSTATE) * sizeof *state);
     sim->now.V = cfg->run.V;
     sim->now.N_input = NAN;
     sim->now.t_spinup = NAN;
+    sim->now.t_liftoff = NAN;
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
-    sim->now.spun_up = gear_slip(&sim->sd.gear, sim->now.V, sim->now.s + NQ) <= sim->sd.delta_root;
+    sim->now.spun_up = sim_slip(&sim->sd, sim->now.s) <= sim->sd.delta_root;
     if (sim->now.spun_up)
         sim->now.t_spinup = t;
-    sim->now.e0 = gear_kinetic(&sim->sd.gear, sim->now.s, sim->now.s + NQ) +
-                  gear_potential(&sim->sd.gear, sim->now.s);
+    sim->now.e0 = sim_energy(&sim->sd, sim->now.s);
     return integrator_start(sim, err);
 }
 
 int shimmy_sim_reset(shimmy_sim *sim, shimmy_error *err)
 {
     const shimmy_run *run = &sim->model->cfg.run;
-    double s[SHIMMY_NSTATE] = {run->x0, run->y0, run->gamma0, 0.0,
-                               run->xdot0, run->ydot0, run->gammadot0, 0.0};
+    /* touchdown: the tyre just touches, both masses sink at v_s, the strut at rest */
+    double s[SHIMMY_NSTATE_LANDING] = {run->x0,    run->y0,    run->gamma0,    0.0,
+                                       run->xdot0, run->ydot0, run->gammadot0, 0.0,
+                                       0.0,        sim->sd.lm.s0, sim->sd.lm.v_sink, 0.0};
     return reset_to(sim, 0.0, s, err);
 }
 
@@ -249,7 +294,7 @@ int shimmy_sim_reset_state(shimmy_sim *sim, double t, const double *state, shimm
 {
     if (!isfinite(t))
         return shimmy_error_set(err, SHIMMY_EINVAL, "reset: time %g: expected a finite time", t);
-    for (int i = 0; i < SHIMMY_NSTATE; i++)
+    for (int i = 0; i < shimmy_sim_state_count(sim); i++)
         if (!isfinite(state[i]))
             return shimmy_error_set(err, SHIMMY_EINVAL,
                                     "reset: state[%d] = %g: expected finite values", i, state[i]);
@@ -306,7 +351,8 @@ int advance_calls(shimmy_sim *sim, double t_stop, double step,
         if (flag < 0)
             return solver_failure(sim, flag, err);
         if (flag == CV_ROOT_RETURN) {
-            spun_up_at(sim, t);
+            if ((flag = on_roots(sim, t)) != 0)
+                return solver_failure(sim, flag, err);
             continue;
         }
         int stop = smp && smp->sample ? smp->sample(smp->user, sim) : 0;
@@ -363,8 +409,8 @@ int step_call(shimmy_sim *sim, double t_limit, shimmy_error *err)
     take_state(sim, t);
     if (flag < 0)
         return solver_failure(sim, flag, err);
-    if (flag == CV_ROOT_RETURN)
-        spun_up_at(sim, t);
+    if (flag == CV_ROOT_RETURN && (flag = on_roots(sim, t)) != 0)
+        return solver_failure(sim, flag, err);
     return SHIMMY_OK;
 }
 
@@ -394,6 +440,19 @@ double shimmy_sim_time(const shimmy_sim *sim)
 void shimmy_sim_state(const shimmy_sim *sim, double *state)
 {
     memcpy(state, sim->now.s, SHIMMY_NSTATE * sizeof *state);
+    if (sim->sd.landing)
+        memcpy(state + SHIMMY_NSTATE, sim->now.s + SIM_DELTA,
+               (SHIMMY_NSTATE_LANDING - SHIMMY_NSTATE) * sizeof *state);
+}
+
+int shimmy_sim_state_count(const shimmy_sim *sim)
+{
+    return sim->sd.landing ? SHIMMY_NSTATE_LANDING : SHIMMY_NSTATE;
+}
+
+int shimmy_sim_column_count(const shimmy_sim *sim)
+{
+    return sim->sd.landing ? SHIMMY_NCOL : SHIMMY_NCOL_GEAR;
 }
 
 double shimmy_sim_spinup_time(const shimmy_sim *sim)
@@ -411,40 +470,58 @@ double sim_initial_energy(const shimmy_sim *sim)
 int shimmy_sim_outputs(shimmy_sim *sim, double *row, shimmy_error *err)
 {
     const double *s = sim->now.s;
-    const gear_model *g = &sim->sd.gear;
-    gear_kinematics k;
-    gear_load load;
+    const sim_data *sd = &sim->sd;
+    const gear_model *g = &sd->gear;
+    sim_loads l;
     double qdd[NQ];
     sim->now.n_out++;
-    if (sim_eval_at(&sim->sd, sim->now.t, s, &k, &load, qdd) != 0)
+    if (sim_eval_at(sd, sim->now.t, s, &l, qdd) != 0)
         return shimmy_error_set(err, SHIMMY_ESOLVER,
                                 "the mass matrix lost positive definiteness at t = %.9g s "
                                 "(gamma = %.6g rad): the motion left the linear model",
                                 sim->now.t, s[G]);
-    double T = gear_kinetic(g, s, s + NQ), U = gear_potential(g, s);
     row[SHIMMY_COL_T] = sim->now.t;
     row[SHIMMY_COL_X] = s[X];
     row[SHIMMY_COL_Y] = s[Y];
     row[SHIMMY_COL_GAMMA] = s[G];
     row[SHIMMY_COL_BETA_DOT] = s[NQ + B];
-    row[SHIMMY_COL_W] = k.vcx;
+    row[SHIMMY_COL_W] = l.k.vcx;
     row[SHIMMY_COL_NX] = (qdd[X] - g->tc * qdd[G]) / G_STD;
     row[SHIMMY_COL_NY] = qdd[Y] / G_STD;
-    row[SHIMMY_COL_FX] = load.Fx;
-    row[SHIMMY_COL_FY] = load.Fy;
-    row[SHIMMY_COL_MZ] = load.Mz;
-    row[SHIMMY_COL_N] = load.N;
-    row[SHIMMY_COL_MY] = load.My;
+    row[SHIMMY_COL_FX] = l.load.Fx;
+    row[SHIMMY_COL_FY] = l.load.Fy;
+    row[SHIMMY_COL_MZ] = l.load.Mz;
+    row[SHIMMY_COL_N] = l.load.N;
+    row[SHIMMY_COL_MY] = l.load.My;
     row[SHIMMY_COL_XDOT] = s[NQ + X];
     row[SHIMMY_COL_YDOT] = s[NQ + Y];
     row[SHIMMY_COL_GAMMA_DOT] = s[NQ + G];
-    row[SHIMMY_COL_KINETIC] = T;
-    row[SHIMMY_COL_POTENTIAL] = U;
+    row[SHIMMY_COL_KINETIC] = gear_kinetic(g, s, s + NQ);
+    row[SHIMMY_COL_POTENTIAL] = gear_potential(g, s);
     row[SHIMMY_COL_WORK_AIRCRAFT] = s[SIM_E_AIRCRAFT];
     row[SHIMMY_COL_FRICTION_DISSIPATION] = s[SIM_E_FRICTION];
     row[SHIMMY_COL_DAMPING_DISSIPATION] = s[SIM_E_DAMPING];
-    row[SHIMMY_COL_ENERGY_RESIDUAL] =
-        T + U - s[SIM_E_AIRCRAFT] + s[SIM_E_FRICTION] + s[SIM_E_DAMPING] - sim->now.e0;
+    row[SHIMMY_COL_ENERGY_RESIDUAL] = sim_energy_residual(sd, s, sim->now.e0);
+    /* what the gear's springs and dampers carry: positive forward, left, and as gamma */
+    row[SHIMMY_COL_AXLE_DRAG] = g->cx * s[X] + g->kdx * s[NQ + X];
+    row[SHIMMY_COL_AXLE_SIDE] = g->cy * s[Y] + g->kdy * s[NQ + Y];
+    row[SHIMMY_COL_AXLE_TORQUE] = g->cg * s[G] + g->kdg * s[NQ + G];
+    if (!sd->landing)
+        return SHIMMY_OK;
+    const landing_model *m = &sd->lm;
+    row[SHIMMY_COL_DELTA] = s[SIM_DELTA];
+    row[SHIMMY_COL_DELTA_DOT] = s[SIM_DELTA_DOT];
+    row[SHIMMY_COL_STROKE] = s[SIM_STROKE];
+    row[SHIMMY_COL_STROKE_DOT] = s[SIM_STROKE_DOT];
+    row[SHIMMY_COL_STRUT_FORCE] = l.v.Fs;
+    row[SHIMMY_COL_AIR_FORCE] = l.v.Fair;
+    row[SHIMMY_COL_OIL_FORCE] = l.v.Foil;
+    row[SHIMMY_COL_STOP_FORCE] = l.v.Fstop;
+    row[SHIMMY_COL_BEARING_FORCE] = l.v.Fbear;
+    row[SHIMMY_COL_NZ] = (l.v.Fs + m->lift) / (m->ms * G_STD);
+    row[SHIMMY_COL_ROLLING_RADIUS] = l.R;
+    row[SHIMMY_COL_STRUT_DISSIPATION] = s[SIM_E_STRUT];
+    row[SHIMMY_COL_TYRE_DISSIPATION] = s[SIM_E_TYRE];
     return SHIMMY_OK;
 }
 
@@ -463,6 +540,11 @@ int shimmy_sim_output(shimmy_sim *sim, const char *name, double *value, shimmy_e
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "output '%s': no such column: expected a name of "
                                 "timeseries.csv's header (docs/outputs.md)",
+                                name);
+    if (c >= shimmy_sim_column_count(sim))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "output '%s': a column of the landing model: expected a model "
+                                "with [contact] load = landing",
                                 name);
     double row[SHIMMY_NCOL];
     int rc = shimmy_sim_outputs(sim, row, err);
@@ -494,6 +576,10 @@ int shimmy_sim_set_input(shimmy_sim *sim, shimmy_input input, double value, shim
                                     "input speed = %g: expected a finite speed > 0 m/s", value);
         V = value;
     } else if (input == SHIMMY_INPUT_NORMAL_LOAD) {
+        if (sim->sd.landing)
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "input normal_load: the landing model's tyre makes N: "
+                                    "expected a model with a given load");
         if (!isnan(value) && (!(value >= 0) || !isfinite(value)))
             return shimmy_error_set(err, SHIMMY_EINVAL,
                                     "input normal_load = %g: expected a finite load >= 0 N, or "
@@ -518,6 +604,12 @@ double shimmy_sim_input(const shimmy_sim *sim, shimmy_input input)
         return sim->now.V;
     if (!isnan(sim->now.N_input))
         return sim->now.N_input;
+    if (sim->sd.landing) {
+        sim_loads l;
+        double qdd[NQ];
+        sim_eval_at(&sim->sd, sim->now.t, sim->now.s, &l, qdd);
+        return l.load.N;
+    }
     return spot_load_at(&sim->model->cfg.contact, sim->now.t);
 }
 

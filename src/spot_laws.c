@@ -83,7 +83,7 @@ void spot_aspect_range(const shimmy_contact_config *c, int any_load, double *lo,
     int n = 0;
     double nmin, nmax;
     load_range(c, &nmin, &nmax);
-    if (any_load) {
+    if (any_load || c->load == SHIMMY_LOAD_LANDING) { /* the tyre's load: any */
         nmin = 0.0;
         nmax = INFINITY;
     }

@@ -28,6 +28,14 @@ static const struct {
     {"max_abs_gamma", offsetof(shimmy_summary, max_abs_gamma), SUMMARY_DOUBLE},
     {"beat_period_y", offsetof(shimmy_summary, beat_period_y), SUMMARY_DOUBLE},
     {"energy_error", offsetof(shimmy_summary, energy_error), SUMMARY_DOUBLE},
+#define F(name) {#name, offsetof(shimmy_summary, name), SUMMARY_DOUBLE}
+    F(max_N), F(t_max_N), F(spinup_drag), F(t_spinup_drag), F(N_at_spinup_drag),
+    F(springback_drag), F(t_springback), F(N_at_springback), F(max_abs_Fy), F(t_max_Fy),
+    F(N_at_max_Fy), F(drag_ratio), F(max_stroke), F(t_max_stroke), F(max_tyre_deflection),
+    F(max_strut_force), F(strut_efficiency), F(max_n_z), F(t_max_n_z), F(t_liftoff),
+#undef F
+    {"liftoffs", offsetof(shimmy_summary, liftoffs), SUMMARY_LONG},
+    {"bottomings", offsetof(shimmy_summary, bottomings), SUMMARY_LONG},
     {"rhs_evaluations", offsetof(shimmy_summary, rhs_evaluations), SUMMARY_LONG},
     {"steps", offsetof(shimmy_summary, steps), SUMMARY_LONG},
     {"jacobian_evaluations", offsetof(shimmy_summary, jacobian_evaluations), SUMMARY_LONG},

@@ -1,6 +1,6 @@
 /* A touchdown run: the driver over the simulation (simulation.c) that samples it every
- * output_step into the time series, tracks the peaks, the energy balance and the beat of y,
- * and fills the summary. */
+ * output_step into the time series, tracks the peaks, the loads at the axle, the energy
+ * balance and the beat of y, and fills the summary. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,9 +13,9 @@
 /* ---- peaks: running maxima of |value| refined by a parabola through three samples ---- */
 
 typedef struct {
-    double t[3], v[3];
+    double t[3], v[3], c[3]; /* c: a companion value (the vertical load at a drag peak) */
     int n;
-    double max_abs, t_max;
+    double max_abs, t_max, c_at_max;
 } peak_tracker;
 
 static void peak_init(peak_tracker *p)
@@ -23,21 +23,26 @@ static void peak_init(peak_tracker *p)
     p->n = 0;
     p->max_abs = 0.0;
     p->t_max = NAN;
+    p->c_at_max = NAN;
 }
 
-static void peak_add(peak_tracker *p, double t, double v)
+static void peak_add2(peak_tracker *p, double t, double v, double comp)
 {
     p->t[0] = p->t[1];
     p->v[0] = p->v[1];
+    p->c[0] = p->c[1];
     p->t[1] = p->t[2];
     p->v[1] = p->v[2];
+    p->c[1] = p->c[2];
     p->t[2] = t;
     p->v[2] = v;
+    p->c[2] = comp;
     if (p->n < 3)
         p->n++;
     if (fabs(v) > p->max_abs || isnan(p->t_max)) {
         p->max_abs = fabs(v);
         p->t_max = t;
+        p->c_at_max = comp;
     }
     if (p->n < 3)
         return;
@@ -53,10 +58,18 @@ static void peak_add(peak_tracker *p, double t, double v)
                 if (peak > p->max_abs) {
                     p->max_abs = peak;
                     p->t_max = p->t[1] + off * h;
+                    /* the companion on the parabola through its three samples */
+                    p->c_at_max = p->c[1] + 0.5 * off * (p->c[2] - p->c[0]) +
+                                  0.5 * off * off * (p->c[0] - 2.0 * p->c[1] + p->c[2]);
                 }
             }
         }
     }
+}
+
+static void peak_add(peak_tracker *p, double t, double v)
+{
+    peak_add2(p, t, v, 0.0);
 }
 
 /* Turning points of v with hysteresis thr (a zig-zag): indices into idx, the first sample
@@ -163,6 +176,7 @@ static double now_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Rows are SHIMMY_NCOL wide in memory whatever the model: capacity is reused across runs. */
 static int store_row(shimmy_timeseries *ts, const double *row, shimmy_error *err)
 {
     if (ts->rows == ts->capacity) {
@@ -173,7 +187,8 @@ static int store_row(shimmy_timeseries *ts, const double *row, shimmy_error *err
         ts->data = d;
         ts->capacity = cap;
     }
-    memcpy(ts->data + ts->rows * SHIMMY_NCOL, row, SHIMMY_NCOL * sizeof *row);
+    size_t w = (size_t)ts->columns;
+    memcpy(ts->data + ts->rows * w, row, w * sizeof *row);
     ts->rows++;
     return SHIMMY_OK;
 }
@@ -183,6 +198,10 @@ typedef struct {
     const shimmy_sim_options *opt;
     double t_end;
     peak_tracker nx, ny, nx_after, ny_after, x, y, g;
+    peak_tracker N, drag, springback, Fy;                /* loads at the axle */
+    peak_tracker stroke, delta, Fs, nz;                  /* the landing model's */
+    double Fs_to_smax, work_at_smax;                     /* for the strut's efficiency */
+    int landing;
     double e_scale, e_resid;
     double *tbuf, *ybuf;
     size_t nbuf;
@@ -208,9 +227,32 @@ static int on_sample(void *user, shimmy_sim *sim)
     peak_add(&r->x, t, row[SHIMMY_COL_X]);
     peak_add(&r->y, t, row[SHIMMY_COL_Y]);
     peak_add(&r->g, t, row[SHIMMY_COL_GAMMA]);
+    double N = row[SHIMMY_COL_N], Fx = row[SHIMMY_COL_AXLE_DRAG];
+    peak_add(&r->N, t, N);
+    peak_add2(&r->Fy, t, row[SHIMMY_COL_AXLE_SIDE], N);
     if (!isnan(shimmy_sim_spinup_time(sim))) {
         peak_add(&r->nx_after, t, nx);
         peak_add(&r->ny_after, t, ny);
+        peak_add2(&r->springback, t, fmax(Fx, 0.0), N);
+    } else {
+        peak_add2(&r->drag, t, fmax(-Fx, 0.0), N);
+    }
+    if (r->landing) {
+        double s = row[SHIMMY_COL_STROKE], Fs = row[SHIMMY_COL_STRUT_FORCE];
+        r->e_scale = fmax(r->e_scale, row[SHIMMY_COL_STRUT_DISSIPATION] +
+                                          row[SHIMMY_COL_TYRE_DISSIPATION]);
+        double smax_before = r->stroke.max_abs;
+        peak_add(&r->stroke, t, fmax(s, 0.0));
+        peak_add(&r->delta, t, fmax(row[SHIMMY_COL_DELTA], 0.0));
+        peak_add(&r->Fs, t, fmax(Fs, 0.0));
+        peak_add(&r->nz, t, fmax(row[SHIMMY_COL_NZ], 0.0)); /* the largest, not the top-out dip */
+        if (s >= smax_before) { /* still compressing to the largest stroke so far */
+            const landing_model *m = &sim->sd.lm;
+            r->Fs_to_smax = fmax(r->Fs_to_smax, Fs);
+            r->work_at_smax = landing_air_energy(m, s) + landing_stop_energy(m, s) +
+                              sim->now.s[SIM_E_STRUT] - landing_air_energy(m, m->s0) -
+                              landing_stop_energy(m, m->s0);
+        }
     }
     r->tbuf[r->nbuf] = t;
     r->ybuf[r->nbuf] = row[SHIMMY_COL_Y];
@@ -256,6 +298,35 @@ static void summary_fill(const run_samples *r, const shimmy_sim *sim, shimmy_sum
     sum->max_abs_y = r->y.max_abs;
     sum->max_abs_gamma = r->g.max_abs;
     sum->beat_period_y = sim_beat_period(r->tbuf, r->ybuf, r->nbuf); /* the whole run, as fig. 2 */
+    sum->max_N = r->N.max_abs;
+    sum->t_max_N = r->N.t_max;
+    sum->spinup_drag = r->drag.n ? r->drag.max_abs : NAN;
+    sum->t_spinup_drag = r->drag.n ? r->drag.t_max : NAN;
+    sum->N_at_spinup_drag = r->drag.n ? r->drag.c_at_max : NAN;
+    sum->springback_drag = spun_up && r->springback.n ? r->springback.max_abs : NAN;
+    sum->t_springback = spun_up && r->springback.n ? r->springback.t_max : NAN;
+    sum->N_at_springback = spun_up && r->springback.n ? r->springback.c_at_max : NAN;
+    sum->max_abs_Fy = r->Fy.max_abs;
+    sum->t_max_Fy = r->Fy.t_max;
+    sum->N_at_max_Fy = r->Fy.c_at_max;
+    double drag = fmax(r->drag.max_abs, spun_up ? r->springback.max_abs : 0.0);
+    sum->drag_ratio = r->N.max_abs > 0 ? drag / r->N.max_abs : NAN;
+    sum->max_stroke = sum->t_max_stroke = sum->max_tyre_deflection = sum->max_strut_force = NAN;
+    sum->strut_efficiency = sum->max_n_z = sum->t_max_n_z = sum->t_liftoff = NAN;
+    sum->liftoffs = sum->bottomings = 0;
+    if (r->landing) {
+        sum->max_stroke = r->stroke.max_abs;
+        sum->t_max_stroke = r->stroke.t_max;
+        sum->max_tyre_deflection = r->delta.max_abs;
+        sum->max_strut_force = r->Fs.max_abs;
+        double denom = r->Fs_to_smax * r->stroke.max_abs;
+        sum->strut_efficiency = denom > 0 ? r->work_at_smax / denom : NAN;
+        sum->max_n_z = r->nz.max_abs;
+        sum->t_max_n_z = r->nz.t_max;
+        sum->t_liftoff = sim->now.t_liftoff;
+        sum->liftoffs = (long)sim->now.liftoffs;
+        sum->bottomings = (long)sim->now.bottomings;
+    }
     sum->energy_error = r->e_scale > 0 ? r->e_resid / r->e_scale : 0.0;
     shimmy_sim_counters c;
     shimmy_sim_get_counters(sim, &c);
@@ -288,8 +359,14 @@ int touchdown_run(const shimmy_model *model, const shimmy_sim_options *options, 
     peak_init(&r.x);
     peak_init(&r.y);
     peak_init(&r.g);
-    if (r.opt->series)
+    peak_tracker *loads[] = {&r.N, &r.drag, &r.springback, &r.Fy, &r.stroke, &r.delta, &r.Fs, &r.nz};
+    for (size_t i = 0; i < sizeof loads / sizeof *loads; i++)
+        peak_init(loads[i]);
+    r.landing = model->landing;
+    if (r.opt->series) {
         r.opt->series->rows = 0; /* the rows of this run only; capacity is reused */
+        r.opt->series->columns = model->landing ? SHIMMY_NCOL : SHIMMY_NCOL_GEAR;
+    }
     size_t nout = (size_t)ceil(run->t_end / run->output_step - 1e-9);
     r.tbuf = malloc((nout + 2) * sizeof *r.tbuf);
     r.ybuf = malloc((nout + 2) * sizeof *r.ybuf);

@@ -419,8 +419,10 @@ static void test_registry(void)
         CHECK(shimmy_config_get(&cfg, p->name, value, sizeof value, &err) == SHIMMY_OK,
               "get %s: %s", p->name, err.message);
         if (!value[0] || !strcmp(p->section, "tyre") || strstr(p->name, "pressure_exponent") ||
-            strstr(p->name, "load_rise_time"))
-            continue; /* tables not given, NaN; keys that RG-1's rules leave unused */
+            strstr(p->name, "load_rise_time") || !strcmp(p->section, "landing") ||
+            !strcmp(p->section, "strut") || !strcmp(p->section, "tyre_vertical"))
+            continue; /* tables not given, NaN; keys that RG-1's rules leave unused, sections
+                         it has not (test_landing.c) */
         snprintf(assignment, sizeof assignment, "%s=%s", p->name, value);
         back = cfg;
         int rc = shimmy_config_set(&back, assignment, &err);

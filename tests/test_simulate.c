@@ -34,7 +34,7 @@ static int run(const shimmy_config *cfg, shimmy_timeseries *ts, shimmy_summary *
 
 static double col(const shimmy_timeseries *ts, size_t r, int c)
 {
-    return ts->data[r * SHIMMY_NCOL + c];
+    return ts->data[r * (size_t)ts->columns + c];
 }
 
 /* Spin-up of a rigid gear: J_y0 dbetad/dt = R f1 N(t) R + M_y(N(t)) until the slip
@@ -289,7 +289,7 @@ static void test_jacobian(void)
     srand(7);
     double worst = 0;
     for (int trial = 0; trial < 60; trial++) {
-        double s[NSIM_STATE] = {0};
+        double s[NSIM_MAX] = {0};
         double u = (double)rand() / RAND_MAX;
         s[0] = 0.01 * (u - 0.5);
         s[1] = 0.004 * ((double)rand() / RAND_MAX - 0.5);
@@ -305,19 +305,18 @@ static void test_jacobian(void)
             s[6] *= 1e-2;
         }
         s[7] = (cfg.run.V + s[4] - sd.gear.tc * s[6] - w) / sd.gear.R;
-        double J[NSIM_STATE][NSIM_STATE];
+        double J[NSIM_MAX][NSIM_MAX];
         CHECK(sim_jacobian_dense(&sd, 0.1, s, J) == 0, "jacobian");
         for (int j = 0; j < 8; j++) {
-            double sp[NSIM_STATE], sm[NSIM_STATE], fp[4], fm[4], h;
+            double sp[NSIM_MAX], sm[NSIM_MAX], fp[4], fm[4], h;
             memcpy(sp, s, sizeof sp);
             memcpy(sm, s, sizeof sm);
             h = (j >= 4 ? 1e-8 : 1e-6) * (fabs(s[j]) + (j >= 4 ? 1e-2 : 1e-4));
             sp[j] += h;
             sm[j] -= h;
-            gear_kinematics k;
-            gear_load load;
-            sim_eval(&sd, 0.1, sp, &k, &load, fp);
-            sim_eval(&sd, 0.1, sm, &k, &load, fm);
+            sim_loads l;
+            sim_eval(&sd, 0.1, sp, &l, fp);
+            sim_eval(&sd, 0.1, sm, &l, fm);
             for (int i = 0; i < 4; i++) {
                 double fd = (fp[i] - fm[i]) / (2 * h);
                 double rowmax = 0;

@@ -33,7 +33,7 @@ static int keep_row(void *user, shimmy_sim *sim)
         r->rows = realloc(r->rows, r->cap * SHIMMY_NCOL * sizeof *r->rows);
     }
     shimmy_error err;
-    return shimmy_sim_outputs(sim, r->rows + r->n++ * SHIMMY_NCOL, &err);
+    return shimmy_sim_outputs(sim, r->rows + r->n++ * (size_t)shimmy_sim_column_count(sim), &err);
 }
 
 /* shimmy_simulate's time series is the sampled advance of a simulation, to the bit. */
@@ -55,7 +55,10 @@ static void test_driver_from_public_calls(void)
     CHECK(shimmy_sim_advance(sim, cfg.run.t_end, &smp, &err) == SHIMMY_OK, "advance: %s",
           err.message);
     CHECK(r.n == ts.rows, "%zu rows, the driver %zu", r.n, ts.rows);
-    CHECK(r.n == ts.rows && memcmp(r.rows, ts.data, r.n * SHIMMY_NCOL * sizeof(double)) == 0,
+    CHECK(ts.columns == SHIMMY_NCOL_GEAR && shimmy_sim_column_count(sim) == ts.columns,
+          "a given-load run's columns: %d", ts.columns);
+    CHECK(r.n == ts.rows &&
+              memcmp(r.rows, ts.data, r.n * (size_t)ts.columns * sizeof(double)) == 0,
           "every row identical to the driver's");
     CHECK(shimmy_sim_spinup_time(sim) == sum.spinup_time, "spin-up %.17g vs %.17g",
           shimmy_sim_spinup_time(sim), sum.spinup_time);
@@ -74,7 +77,8 @@ static void test_driver_from_public_calls(void)
 /* Everything a continuation can observe: time, state, outputs, spin-up, counters. */
 static int same_sim(shimmy_sim *a, shimmy_sim *b)
 {
-    double sa[SHIMMY_NSTATE], sb[SHIMMY_NSTATE], ra[SHIMMY_NCOL], rb[SHIMMY_NCOL];
+    double sa[SHIMMY_NSTATE_LANDING] = {0}, sb[SHIMMY_NSTATE_LANDING] = {0};
+    double ra[SHIMMY_NCOL] = {0}, rb[SHIMMY_NCOL] = {0};
     shimmy_error err;
     shimmy_sim_state(a, sa);
     shimmy_sim_state(b, sb);

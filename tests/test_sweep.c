@@ -437,14 +437,16 @@ static void test_real(void)
         snprintf(want, sizeof want, "\n%zu,%s,%s,%.17g,%.17g,", k, k / 2 ? "10" : "0",
                  k % 2 ? "0.06" : "0.05", sm.spinup_time, sm.max_abs_nx_g);
         CHECK(strstr(t, want) != NULL, "case %zu as a direct run: %s", k, want);
-        char tail[512];
-        snprintf(tail, sizeof tail, ",%.17g,%.17g,%.17g,%ld,%ld,%ld,%ld,ok\n", sm.max_abs_gamma,
-                 sm.beat_period_y, sm.energy_error, sm.rhs_evaluations, sm.steps,
-                 sm.jacobian_evaluations, sm.friction_evaluations);
+        char mid[512], tail[512];
+        snprintf(mid, sizeof mid, ",%.17g,%.17g,%.17g,%.17g,", sm.max_abs_gamma,
+                 sm.beat_period_y, sm.energy_error, sm.max_N);
         if (isnan(sm.beat_period_y))
-            snprintf(tail, sizeof tail, ",%.17g,nan,%.17g,%ld,%ld,%ld,%ld,ok\n", sm.max_abs_gamma,
-                     sm.energy_error, sm.rhs_evaluations, sm.steps, sm.jacobian_evaluations,
-                     sm.friction_evaluations);
+            snprintf(mid, sizeof mid, ",%.17g,nan,%.17g,%.17g,", sm.max_abs_gamma,
+                     sm.energy_error, sm.max_N);
+        CHECK(strstr(t, mid) != NULL, "case %zu: %s", k, mid);
+        /* a given load: no lift-off, no bottoming */
+        snprintf(tail, sizeof tail, ",0,0,%ld,%ld,%ld,%ld,ok\n", sm.rhs_evaluations, sm.steps,
+                 sm.jacobian_evaluations, sm.friction_evaluations);
         CHECK(strstr(t, tail) != NULL, "case %zu tail %s", k, tail);
     }
     free(t);
