@@ -314,7 +314,8 @@ static void gear_columns(const gear_model *g, const double *qd, const double qdd
 
 /* Columns of the vertical states by forward differences: the gear rows through the tyre's
  * load and the rolling radius (delta, delta_dot), the vertical rows through every force law.
- * The vertical rows' dependence on the gear (bearing friction) is left out: modified Newton. */
+ * The vertical rows' dependence on the gear's states (through the bearing friction of the
+ * horizontal load) is left out: a modified Newton there. */
 static int landing_columns(sim_data *sd, double t, const double *s, const sim_loads *l0,
                            const double qdd0[NQ], double J[NSIM_MAX][NSIM_MAX])
 {
@@ -331,7 +332,7 @@ static int landing_columns(sim_data *sd, double t, const double *s, const sim_lo
         sp[j] += h;
         h = sp[j] - s[j];
         landing_forces v;
-        if (j == SIM_DELTA || j == SIM_DELTA_DOT) {
+        if (j == SIM_DELTA || j == SIM_DELTA_DOT) { /* through N: friction, bearings too */
             sim_loads lp;
             double qdd[NQ];
             if (sim_eval_at(sd, t, sp, &lp, qdd) != 0)
@@ -339,9 +340,11 @@ static int landing_columns(sim_data *sd, double t, const double *s, const sim_lo
             sd->n_friction++;
             for (int i = 0; i < NQ; i++)
                 J[NQ + i][j] = (qdd[i] - qdd0[i]) / h;
+            v = lp.v;
+        } else {
+            landing_forces_at(&sd->lm, sp[SIM_DELTA], sp[SIM_STROKE], sp[SIM_DELTA_DOT],
+                              sp[SIM_STROKE_DOT], Fh, &v);
         }
-        landing_forces_at(&sd->lm, sp[SIM_DELTA], sp[SIM_STROKE], sp[SIM_DELTA_DOT],
-                          sp[SIM_STROKE_DOT], Fh, &v);
         J[SIM_DELTA_DOT][j] = (v.dd_acc - l0->v.dd_acc) / h;
         J[SIM_STROKE_DOT][j] = (v.ds_acc - l0->v.ds_acc) / h;
     }
