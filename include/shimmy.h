@@ -459,7 +459,7 @@ typedef struct {
     double energy_error;                /* max |energy balance residual| / energy scale */
     /* loads at the axle (docs/landing.md): the vertical load N, and the drag and side loads the
      * gear carries there (its elastic and damping forces, axle_drag and axle_side) */
-    double max_N, t_max_N;              /* largest vertical load, N, and its time */
+    double max_N, t_max_N, drag_at_max_N; /* largest vertical load, N, its time, the axle drag then */
     double spinup_drag, t_spinup_drag, N_at_spinup_drag; /* largest rearward drag before spin-up */
     double springback_drag, t_springback, N_at_springback; /* largest forward drag after it */
     double max_abs_Fy, t_max_Fy, N_at_max_Fy; /* largest side load at the axle */

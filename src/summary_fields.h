@@ -29,7 +29,7 @@ static const struct {
     {"beat_period_y", offsetof(shimmy_summary, beat_period_y), SUMMARY_DOUBLE},
     {"energy_error", offsetof(shimmy_summary, energy_error), SUMMARY_DOUBLE},
 #define F(name) {#name, offsetof(shimmy_summary, name), SUMMARY_DOUBLE}
-    F(max_N), F(t_max_N), F(spinup_drag), F(t_spinup_drag), F(N_at_spinup_drag),
+    F(max_N), F(t_max_N), F(drag_at_max_N), F(spinup_drag), F(t_spinup_drag), F(N_at_spinup_drag),
     F(springback_drag), F(t_springback), F(N_at_springback), F(max_abs_Fy), F(t_max_Fy),
     F(N_at_max_Fy), F(drag_ratio), F(max_stroke), F(t_max_stroke), F(max_tyre_deflection),
     F(max_strut_force), F(strut_efficiency), F(max_n_z), F(t_max_n_z), F(t_liftoff),

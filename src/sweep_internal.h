@@ -2,6 +2,7 @@
  * only into those listed after it:
  *   sweep_run.c      shimmy_sweep_run: OpenMP runner, shared friction laws, progress, stop
  *   sweep_mpi.c      sharing the cases and statuses among MPI ranks (stubs without MPI)
+ *   sweep_loads.c    a landing sweep's loads: points, envelope, design loads, figure
  *   sweep_output.c   sweep.csv and the plots
  *   sweep_journal.c  journal lines, headers, reading, repair
  *   sweep_spec.c     building a sweep: varied keys, case values and configurations
@@ -103,6 +104,13 @@ int sweep_write_csv(const shimmy_sweep *s, const char *dir, const case_result *r
 
 /* dir/sweep.png (1 varied key) or dir/sweep_map.png (2 keys); nothing for more keys. */
 int sweep_write_plots(const shimmy_sweep *s, const char *dir, const case_result *res,
+                      shimmy_error *err);
+
+/* ---- sweep_loads.c ---- */
+
+/* For a landing base (load = landing): dir/loads.csv, dir/design_loads.csv and, with plots,
+ * dir/loads_envelope.png; nothing for another base. */
+int sweep_write_loads(const shimmy_sweep *s, const char *dir, const case_result *res, int plots,
                       shimmy_error *err);
 
 /* ---- sweep_mpi.c (rank 0 of 1 and no-ops when not built or not asked for MPI) ---- */

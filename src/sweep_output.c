@@ -168,16 +168,33 @@ static void plot_data(sweep_text *t, const shimmy_sweep *s, const case_result *r
         }
 }
 
+/* The summary fields with a finite value in some case (a given load's sweep has no landing
+ * values): their indices into shown, their number returned. */
+static int shown_fields(const shimmy_sweep *s, const case_result *res, int *shown)
+{
+    int n = 0;
+    for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+        int any = 0;
+        for (size_t c = 0; c < s->ncases && !any; c++)
+            any = isfinite(result_value(&res[c], i));
+        if (any || i == 0)
+            shown[n++] = i;
+    }
+    return n;
+}
+
 /* 1 varied key: a panel per summary value against the key. */
 static void plot_lines(sweep_text *t, const shimmy_sweep *s, const case_result *res,
                        const char *qtmp)
 {
-    int first = s->naxes + 1, rows = (SUMMARY_NFIELDS + 3) / 4;
+    int shown[SUMMARY_NFIELDS], nshown = shown_fields(s, res, shown);
+    int first = s->naxes + 1, rows = (nshown + 3) / 4;
     sweep_text_printf(t, "set terminal pngcairo size 1600,%d font ',9'\nset output %s\n",
                       300 * rows, qtmp);
     sweep_text_printf(t, "set multiplot layout %d,4 title 'sweep over %s' noenhanced\nset grid\n",
                       rows, s->axis[0].key);
-    for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+    for (int j = 0; j < nshown; j++) {
+        int i = shown[j];
         sweep_text_printf(t, "set title '%s' noenhanced\nset xlabel '%s' noenhanced\n",
                           summary_fields[i].name, s->axis[0].key);
         if (plot_range(t, s, res, i, 'y'))
@@ -191,7 +208,8 @@ static void plot_lines(sweep_text *t, const shimmy_sweep *s, const case_result *
 static void plot_maps(sweep_text *t, const shimmy_sweep *s, const case_result *res,
                       const char *qtmp, const int *as_coordinate)
 {
-    int first = s->naxes + 1, rows = (SUMMARY_NFIELDS + 3) / 4;
+    int shown[SUMMARY_NFIELDS], nshown = shown_fields(s, res, shown);
+    int first = s->naxes + 1, rows = (nshown + 3) / 4;
     sweep_text_printf(t, "set terminal pngcairo size 1800,%d font ',9'\nset output %s\n",
                       370 * rows, qtmp);
     sweep_text_printf(t, "set multiplot layout %d,4 title 'sweep over %s and %s' noenhanced\n",
@@ -206,7 +224,8 @@ static void plot_maps(sweep_text *t, const shimmy_sweep *s, const case_result *r
                           hi + half[a]);
     }
     sweep_text_printf(t, "set palette rgb 33,13,10\n");
-    for (int i = 0; i < SUMMARY_NFIELDS; i++) {
+    for (int j = 0; j < nshown; j++) {
+        int i = shown[j];
         sweep_text_printf(t, "set title '%s' noenhanced\nset xlabel '%s' noenhanced\n"
                              "set ylabel '%s' noenhanced\n",
                           summary_fields[i].name, s->axis[0].key, s->axis[1].key);

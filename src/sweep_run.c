@@ -293,6 +293,8 @@ static int gather(sweep_state *st, shimmy_error *err)
         rc = sweep_write_csv(s, st->dir, st->res, err);
     if (rc == SHIMMY_OK && st->opt->plots)
         rc = sweep_write_plots(s, st->dir, st->res, err);
+    if (rc == SHIMMY_OK)
+        rc = sweep_write_loads(s, st->dir, st->res, st->opt->plots, err);
     return rc;
 }
 

@@ -228,7 +228,7 @@ static int on_sample(void *user, shimmy_sim *sim)
     peak_add(&r->y, t, row[SHIMMY_COL_Y]);
     peak_add(&r->g, t, row[SHIMMY_COL_GAMMA]);
     double N = row[SHIMMY_COL_N], Fx = row[SHIMMY_COL_AXLE_DRAG];
-    peak_add(&r->N, t, N);
+    peak_add2(&r->N, t, N, Fx);
     peak_add2(&r->Fy, t, row[SHIMMY_COL_AXLE_SIDE], N);
     if (!isnan(shimmy_sim_spinup_time(sim))) {
         peak_add(&r->nx_after, t, nx);
@@ -300,6 +300,7 @@ static void summary_fill(const run_samples *r, const shimmy_sim *sim, shimmy_sum
     sum->beat_period_y = sim_beat_period(r->tbuf, r->ybuf, r->nbuf); /* the whole run, as fig. 2 */
     sum->max_N = r->N.max_abs;
     sum->t_max_N = r->N.t_max;
+    sum->drag_at_max_N = r->N.c_at_max;
     sum->spinup_drag = r->drag.n ? r->drag.max_abs : NAN;
     sum->t_spinup_drag = r->drag.n ? r->drag.t_max : NAN;
     sum->N_at_spinup_drag = r->drag.n ? r->drag.c_at_max : NAN;

@@ -22,7 +22,9 @@ CDEF = r"""
 #define SHIMMY_EINTERRUPTED ...
 #define SHIMMY_MESSAGE_MAX ...
 #define SHIMMY_NSTATE ...
+#define SHIMMY_NSTATE_LANDING ...
 #define SHIMMY_NCOL ...
+#define SHIMMY_NCOL_GEAR ...
 #define SHIMMY_STAB_MAX ...
 #define SHIMMY_NEED_CONTACT ...
 #define SHIMMY_NEED_GEAR ...
@@ -36,6 +38,7 @@ CDEF = r"""
 #define SHIMMY_PARAM_CHOICE ...
 #define SHIMMY_PARAM_TABLE ...
 #define SHIMMY_LOAD_CONSTANT ...
+#define SHIMMY_LOAD_LANDING ...
 
 typedef int... shimmy_pressure;
 typedef int... shimmy_friction_method;
@@ -126,6 +129,16 @@ typedef struct {
     double max_abs_x, max_abs_y, max_abs_gamma;
     double beat_period_y;
     double energy_error;
+    double max_N, t_max_N, drag_at_max_N;
+    double spinup_drag, t_spinup_drag, N_at_spinup_drag;
+    double springback_drag, t_springback, N_at_springback;
+    double max_abs_Fy, t_max_Fy, N_at_max_Fy;
+    double drag_ratio;
+    double max_stroke, t_max_stroke, max_tyre_deflection, max_strut_force;
+    double strut_efficiency;
+    double max_n_z, t_max_n_z;
+    double t_liftoff;
+    long liftoffs, bottomings;
     long rhs_evaluations, steps;
     long jacobian_evaluations;
     long friction_evaluations;
@@ -134,7 +147,7 @@ typedef struct {
 
 const char *shimmy_column_name(int column);
 int shimmy_column_index(const char *name);
-typedef struct { size_t rows, capacity; double *data; } shimmy_timeseries;
+typedef struct { size_t rows, capacity; int columns; double *data; } shimmy_timeseries;
 void shimmy_timeseries_free(shimmy_timeseries *ts);
 typedef int (*shimmy_progress_fn)(void *user, double t, double t_end);
 typedef struct {
@@ -161,6 +174,8 @@ int shimmy_sim_advance(shimmy_sim *sim, double t_stop, const shimmy_sampling *sa
 int shimmy_sim_step(shimmy_sim *sim, double t_limit, shimmy_error *err);
 double shimmy_sim_time(const shimmy_sim *sim);
 void shimmy_sim_state(const shimmy_sim *sim, double *state);
+int shimmy_sim_state_count(const shimmy_sim *sim);
+int shimmy_sim_column_count(const shimmy_sim *sim);
 int shimmy_sim_outputs(shimmy_sim *sim, double *row, shimmy_error *err);
 int shimmy_sim_output(shimmy_sim *sim, const char *name, double *value, shimmy_error *err);
 double shimmy_sim_spinup_time(const shimmy_sim *sim);
@@ -179,6 +194,9 @@ int shimmy_write_summary_json(const char *path, const shimmy_summary *summary,
                               const shimmy_config *cfg, const char *command, shimmy_error *err);
 int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double spinup_time,
                                  const char *title, shimmy_error *err);
+int shimmy_write_landing_plots(const char *dir, const char *csv_path,
+                               const shimmy_summary *summary, const char *title,
+                               shimmy_error *err);
 int shimmy_mkdir_p(const char *path, shimmy_error *err);
 
 typedef struct {

@@ -12,7 +12,8 @@ __all__ = ["simulate", "Result", "Model", "Simulation", "COLUMNS", "SUMMARY_KEYS
 
 COLUMNS = tuple(ffi.string(lib.shimmy_column_name(i)).decode() for i in range(lib.SHIMMY_NCOL))
 SUMMARY_KEYS = tuple(name for name, _ in ffi.typeof("shimmy_summary").fields)
-STATE = ("x", "y", "gamma", "beta", "x_dot", "y_dot", "gamma_dot", "beta_dot")
+STATE = ("x", "y", "gamma", "beta", "x_dot", "y_dot", "gamma_dot", "beta_dot",
+         "delta", "stroke", "delta_dot", "stroke_dot")  # the last four: a landing model's
 
 
 def as_config(config, overrides):
@@ -31,33 +32,35 @@ def summary_dict(s):
 class Result:
     """A touchdown: `data` (rows x columns, a view of the library's rows, no copy), every
     column by name (`r["n_y"]`, `r.n_y`, `r.t`), `summary` (the dict of summary.json's
-    numbers) and `config`. `to_pandas()` gives a DataFrame; `write(dir)` the CLI's files."""
+    numbers) and `config`. `to_pandas()` gives a DataFrame; `write(dir)` the CLI's files.
+    A landing (load = landing) has the strut and tyre columns too (`columns` lists them)."""
 
     def __init__(self, config, series, summary):
         self.config = config
         self._series, self._summary = series, summary
-        rows = series.rows
+        rows, width = series.rows, series.columns
         # the rows stay the library's: freed when the last array viewing them is gone
         owner = ffi.gc(series.data, lambda _p, ts=series: lib.shimmy_timeseries_free(ts))
-        buf = ffi.buffer(owner, rows * lib.SHIMMY_NCOL * 8)
-        self.data = np.frombuffer(buf, dtype=np.float64).reshape(rows, lib.SHIMMY_NCOL)
+        buf = ffi.buffer(owner, rows * width * 8)
+        self.data = np.frombuffer(buf, dtype=np.float64).reshape(rows, width)
         self.data.flags.writeable = False
         self.summary = summary_dict(summary)
-        self.columns = COLUMNS
+        self.columns = COLUMNS[:width]
 
     def __getitem__(self, name):
         try:
-            return self.data[:, COLUMNS.index(name)]
+            return self.data[:, self.columns.index(name)]
         except ValueError:
-            raise KeyError("no column %r: expected one of %s" % (name, ", ".join(COLUMNS))) from None
+            raise KeyError("no column %r: expected one of %s"
+                           % (name, ", ".join(self.columns))) from None
 
     def __getattr__(self, name):
-        if name in COLUMNS:
+        if name in self.__dict__.get("columns", ()):
             return self[name]
         raise AttributeError(name)
 
     def __dir__(self):
-        return list(super().__dir__()) + list(COLUMNS)
+        return list(super().__dir__()) + list(self.columns)
 
     @property
     def spinup_time(self):
@@ -71,7 +74,7 @@ class Result:
 
     def write(self, directory, plots=True, command=None):
         """What `shimmy simulate --out directory` writes: timeseries.csv, summary.json and
-        (plots) touchdown.png, accelerations.png."""
+        (plots) touchdown.png, accelerations.png, for a landing loads.png and strut.png."""
         d = os.fsencode(directory)
         err = new_error()
         check(lib.shimmy_mkdir_p(d, err), err)
@@ -84,6 +87,9 @@ class Result:
             title = "Touchdown of %s, %s friction" % (self.config.name, self.config["contact.method"])
             check(lib.shimmy_write_touchdown_plots(d, csv, self.spinup_time, title.encode(),
                                                    err), err)
+            if self._series.columns == lib.SHIMMY_NCOL:
+                check(lib.shimmy_write_landing_plots(d, csv, self._summary, title.encode(), err),
+                      err)
 
     def __repr__(self):
         return "Result(%d rows, spin-up %.6g s)" % (self.data.shape[0], self.spinup_time)
@@ -159,13 +165,24 @@ class Simulation:
         """Back to the touchdown state of the configuration's [run] (t = 0)."""
         self._call(lib.shimmy_sim_reset)
 
+    @property
+    def state_names(self):
+        """Names of the state's values: (x, y, gamma, beta, x_dot, y_dot, gamma_dot,
+        beta_dot), then (delta, stroke, delta_dot, stroke_dot) for a landing model."""
+        return STATE[:lib.shimmy_sim_state_count(self._sim)]
+
+    @property
+    def columns(self):
+        """Names of the outputs (the time series' columns) of this model."""
+        return COLUMNS[:lib.shimmy_sim_column_count(self._sim)]
+
     def reset_state(self, t, state):
-        """Back to a given state at time t: (x, y, gamma, beta, x_dot, y_dot, gamma_dot,
-        beta_dot) (m, rad, m/s, rad/s)."""
+        """Back to a given state at time t: the values of state_names (m, rad, m/s, rad/s)."""
         s = np.ascontiguousarray(state, dtype=np.float64)
-        if s.shape != (lib.SHIMMY_NSTATE,):
+        names = self.state_names
+        if s.shape != (len(names),):
             raise ValueError("state: expected %d values %s, got shape %s"
-                             % (lib.SHIMMY_NSTATE, STATE, s.shape))
+                             % (len(names), names, s.shape))
         self._call(lib.shimmy_sim_reset_state, float(t), ffi.from_buffer("double[]", s))
 
     def advance(self, t_stop, sample_step=None):
@@ -199,7 +216,7 @@ class Simulation:
             check(status, self._err)
         if samples.status != lib.SHIMMY_OK:
             raise ShimmyError(samples.status, "samples of advance: more than %d" % samples.max)
-        return rows[:samples.n]
+        return rows[:samples.n, :lib.shimmy_sim_column_count(self._sim)]
 
     def step(self, t_limit=np.inf):
         """One internal step of the integrator, not past t_limit."""
@@ -213,17 +230,18 @@ class Simulation:
 
     @property
     def state(self):
-        """(x, y, gamma, beta, x_dot, y_dot, gamma_dot, beta_dot) now, a new array."""
-        s = np.empty(lib.SHIMMY_NSTATE)
+        """The values of state_names now, a new array."""
+        s = np.empty(lib.SHIMMY_NSTATE_LANDING)
         with self._lock:
             lib.shimmy_sim_state(self._sim, ffi.from_buffer("double[]", s))
-        return s
+            n = lib.shimmy_sim_state_count(self._sim)
+        return s[:n].copy()
 
     def outputs(self):
-        """Every column of COLUMNS now, as {name: value}."""
+        """Every column of this model's columns now, as {name: value}."""
         row = np.empty(lib.SHIMMY_NCOL)
         self._call(lib.shimmy_sim_outputs, ffi.from_buffer("double[]", row))
-        return dict(zip(COLUMNS, row.tolist()))
+        return dict(zip(self.columns, row.tolist()))
 
     def output(self, name):
         """One column now by its name ("n_y", "F_x", ...)."""
@@ -250,7 +268,7 @@ class Simulation:
     @property
     def N(self):
         """Normal load, N (the load law's value now unless set); set None to go back to the
-        load law."""
+        load law. A landing model's tyre makes N: setting it is refused."""
         with self._lock:
             return lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_NORMAL_LOAD)
 
