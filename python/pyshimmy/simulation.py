@@ -70,7 +70,7 @@ class Result:
     def to_pandas(self):
         """The time series as a pandas DataFrame (pandas must be installed)."""
         import pandas
-        return pandas.DataFrame(self.data, columns=list(COLUMNS))
+        return pandas.DataFrame(self.data, columns=list(self.columns))
 
     def write(self, directory, plots=True, command=None):
         """What `shimmy simulate --out directory` writes: timeseries.csv, summary.json and

@@ -33,7 +33,8 @@ def test_equals_the_cli(cli, tmp_path, sets):
     args = [a for s in sets for a in ("--set", s)]
     out, summary, header, rows = run_cli(cli, tmp_path, *args)
     r = ps.simulate(None, dict(s.split("=") for s in sets))
-    assert tuple(header) == ps.COLUMNS == r.columns
+    assert tuple(header) == ps.COLUMNS[:len(header)] == r.columns
+    assert len(header) == 25  # a given load: no strut or tyre columns
     assert r.data.shape == rows.shape and np.array_equal(r.data, rows)
     for k in ps.SUMMARY_KEYS:
         if k != "wall_seconds":
@@ -101,7 +102,7 @@ def test_missing_section(cli, tmp_path):
 def test_pandas():
     pandas = pytest.importorskip("pandas")
     df = ps.simulate(run_t_end=0.05).to_pandas()
-    assert isinstance(df, pandas.DataFrame) and list(df.columns) == list(ps.COLUMNS)
+    assert isinstance(df, pandas.DataFrame) and list(df.columns) == list(r.columns)
 
 
 def test_plots_are_the_clis(cli, tmp_path):

@@ -79,7 +79,8 @@ def test_state_outputs_and_reset(model):
     sim.advance(0.05)
     st = sim.state
     assert st.shape == (8,) and sim.output("x") == st[0] and sim.output("t") == 0.05
-    assert set(sim.outputs()) == set(ps.COLUMNS)
+    assert set(sim.outputs()) == set(sim.columns) == set(ps.COLUMNS[:25])
+    assert sim.state_names == ps.STATE[:8]
     with pytest.raises(ps.ShimmyError):
         sim.output("nope")
     other = ps.Simulation(model)

@@ -145,8 +145,8 @@ def test_ctrl_c_stops_a_long_call(call):
             "    print('interrupted after %%.2f s' %% (time.perf_counter() - t))\n"
             "    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler\n"
             "    # the signal was seen: the next calls run whole\n"
-            "    assert ps.Simulation().advance(0.01, sample_step=1e-3).shape == (10, 22)\n"
-            "    assert ps.simulate(run_t_end=0.01).data.shape == (21, 22)\n"
+            "    assert ps.Simulation().advance(0.01, sample_step=1e-3).shape == (10, 25)\n"
+            "    assert ps.simulate(run_t_end=0.01).data.shape == (21, 25)\n"
             "    sys.exit(3)\n" % call)
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
     assert p.stdout.readline() == "go\n"
