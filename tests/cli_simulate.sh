@@ -14,7 +14,8 @@ check() { if eval "$1"; then ok; else bad "$2"; fi; }
 
 # RG-1 without a file: every output, the header and the summary keys
 "$BIN" simulate --out "$TMP/rg1" >"$TMP/out.txt" 2>"$TMP/err.txt"
-check '[ $? -eq 0 ]' "simulate RG-1 exit status: $(cat "$TMP/err.txt")"
+rc=$? # before the message's $(cat ...) resets $?
+check '[ $rc -eq 0 ]' "simulate RG-1 exit status: $(cat "$TMP/err.txt")"
 for f in timeseries.csv summary.json touchdown.png accelerations.png; do
     check '[ -s "$TMP/rg1/$f" ]' "missing $f"
 done
@@ -47,7 +48,8 @@ check 'grep -q "spin-up time" "$TMP/out.txt"' "no summary on stdout"
 
 # --no-plot, a file, and --set: larger f1 spins up sooner
 "$BIN" simulate "$SRC/examples/rg1.ini" --set contact.f1=0.8 --set run.t_end=0.8 --out "$TMP/f1" --no-plot >/dev/null 2>"$TMP/err.txt"
-check '[ $? -eq 0 ]' "simulate with --set: $(cat "$TMP/err.txt")"
+rc=$?
+check '[ $rc -eq 0 ]' "simulate with --set: $(cat "$TMP/err.txt")"
 check '[ ! -e "$TMP/f1/touchdown.png" ]' "--no-plot wrote a plot"
 python3 - "$TMP/rg1/summary.json" "$TMP/f1/summary.json" <<'EOF' || bad "f1 = 0.8 should shorten spin-up"
 import json, sys
@@ -80,9 +82,45 @@ check '[ ! -e "$TMP/fail/timeseries.csv" ]' "solver failure: output written"
 
 # a quote in the output directory: gnuplot gets it quoted, the figures are written
 "$BIN" simulate --set run.t_end=0.05 --out "$TMP/it's" >/dev/null 2>"$TMP/err.txt"
-check '[ $? -eq 0 ]' "quote in --out: exit status: $(cat "$TMP/err.txt")"
+rc=$?
+check '[ $rc -eq 0 ]' "quote in --out: exit status: $(cat "$TMP/err.txt")"
 check '[ -s "$TMP/it'"'"'s/touchdown.png" ] && [ -s "$TMP/it'"'"'s/accelerations.png" ]' "quote in --out: figures"
 check '[ -z "$(ls "$TMP/it'"'"'s" | grep tmp)" ]' "quote in --out: temporary files left behind"
+
+# a landing (RG-1L): the loads, the strut and tyre columns and figures; its bad input
+"$BIN" simulate "$SRC/examples/rg1_landing.ini" --set run.t_end=0.6 --out "$TMP/land" \
+    >"$TMP/out.txt" 2>"$TMP/err.txt"
+rc=$?
+check '[ $rc -eq 0 ]' "landing: exit status: $(cat "$TMP/err.txt")"
+for f in timeseries.csv summary.json touchdown.png accelerations.png loads.png strut.png; do
+    check '[ -s "$TMP/land/$f" ]' "landing: missing $f"
+done
+for w in "spin-up drag" "spring-back drag" "peak vertical load" "strut efficiency" \
+    "tyre lift-offs"; do
+    check 'grep -q "$w" "$TMP/out.txt"' "landing: '$w' not printed"
+done
+header=$(head -1 "$TMP/land/timeseries.csv")
+for c in N axle_drag axle_side delta stroke strut_force air_force oil_force n_z \
+    rolling_radius strut_dissipation tyre_dissipation; do
+    check 'echo ",$header," | grep -q ",$c,"' "landing: column $c missing"
+done
+python3 - "$TMP/land/summary.json" <<'EOF2' || bad "landing summary.json"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["spinup_time"] < s["t_liftoff"] and s["liftoffs"] == 1, s
+assert 0 < s["spinup_drag"] and s["t_spinup_drag"] < s["spinup_time"] < s["t_springback"], s
+assert abs(s["drag_ratio"] - max(s["spinup_drag"], s["springback_drag"]) / s["max_N"]) < 1e-12
+assert s["run"]["effective"]["strut"]["stroke_max"] == 0.4, s["run"]["effective"]["strut"]
+EOF2
+"$BIN" simulate "$SRC/examples/rg1_landing.ini" --set strut.air_volume=0.005 \
+    --out "$TMP/land2" >/dev/null 2>"$TMP/err.txt"
+check '[ $? -eq 2 ]' "landing: too little air: exit status"
+check 'grep -q "air_volume" "$TMP/err.txt"' "landing: message: $(cat "$TMP/err.txt")"
+check '[ ! -e "$TMP/land2/summary.json" ]' "landing: output written on bad input"
+"$BIN" simulate --set contact.load=landing --out "$TMP/land3" >/dev/null 2>"$TMP/err.txt"
+rc=$? # before the message's $(cat ...) resets $?
+check '[ $rc -eq 2 ] && grep -q "missing section \[landing\]" "$TMP/err.txt"' \
+    "load = landing without its sections: $(cat "$TMP/err.txt")"
 
 echo "cli_simulate: $passes passed, $fails failed"
 [ $fails -eq 0 ]

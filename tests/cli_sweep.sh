@@ -142,5 +142,32 @@ sed 's/^f1 = 0.6/f1 = 0.61/' "$CFG" >"$T/other.ini"
 expect2 "# base" "$T/other.ini" $V2 --resume --no-plot --out "$T/ref"
 expect2 "belongs to another sweep" "$CFG" $V2 --set run.speed=60 --resume --no-plot --out "$T/ref"
 
+# a landing sweep over CS 25.473's weights and two friction coefficients: the loads files
+"$BIN" sweep "$SRC/examples/rg1_landing.ini" --vary landing.weight=landing,takeoff \
+    --vary contact.f1=0.4,0.8 --set run.t_end=0.4 --out "$T/cs" >/dev/null 2>"$T/err"
+rc=$?
+check '[ $rc -eq 0 ]' "landing sweep: $(cat "$T/err")"
+for f in loads.csv design_loads.csv loads_envelope.png sweep_map.png; do
+    check '[ -s "$T/cs/$f" ]' "landing sweep: missing $f"
+done
+python3 - "$T/cs" <<'EOF2' || bad "landing sweep: design loads against sweep.csv"
+import csv, sys
+d = sys.argv[1]
+cases = list(csv.DictReader(open(d + "/sweep.csv")))
+design = {r["load"]: r for r in csv.DictReader(open(d + "/design_loads.csv"))}
+points = list(csv.DictReader(open(d + "/loads.csv")))
+for load, col in (("vertical", "max_N"), ("spin-up drag (rearward)", "spinup_drag"),
+                  ("spring-back drag (forward)", "springback_drag"), ("side", "max_abs_Fy")):
+    best = max(cases, key=lambda c: float(c[col]))
+    assert float(design[load]["value_N"]) == float(best[col]), load
+    assert design[load]["case"] == best["case"], load
+assert len(points) == 3 * len(cases)
+corners = [p for p in points if p["envelope"] == "1"]
+assert 3 <= len(corners) <= len(points), len(corners)
+# every point inside or on the envelope: the largest |drag| is a corner
+far = max(points, key=lambda p: abs(float(p["drag_N"])))
+assert far["envelope"] == "1"
+EOF2
+
 echo "cli_sweep: $passes passed, $fails failed"
 [ $fails -eq 0 ]
