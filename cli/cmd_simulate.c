@@ -124,7 +124,7 @@ int cmd_simulate(int argc, char **argv)
         print_value("  with N", 1e-3 * sum.N_at_spinup_drag, "kN");
         print_value("spring-back drag", 1e-3 * sum.springback_drag, "kN");
         print_value("  with N", 1e-3 * sum.N_at_springback, "kN");
-        print_value("max |F_y|", 1e-3 * sum.max_abs_Fy, "kN");
+        print_value("max side load", 1e-3 * sum.max_abs_Fy, "kN");
         print_value("drag / max N", sum.drag_ratio, "(25.479: at least 0.25)");
         print_value("max stroke", sum.max_stroke, "m");
         print_value("max tyre deflection", sum.max_tyre_deflection, "m");
