@@ -111,6 +111,16 @@ double landing_stop_energy(const landing_model *m, double s)
     return 0.5 * m->k_stop * pen * pen;
 }
 
+double landing_tyre_load(const landing_model *m, double delta, double dd)
+{
+    return delta > 0 ? fmax(0.0, landing_tyre_force(m, delta) + m->ct * dd) : 0.0;
+}
+
+int landing_state_valid(const landing_model *m, double delta, double s)
+{
+    return m->Va0 - m->Aa * s > 0 && landing_rolling_radius(m, delta) > 0;
+}
+
 double landing_rolling_radius(const landing_model *m, double delta)
 {
     return m->R0 - m->rfac * fmax(delta, 0.0);
@@ -127,7 +137,7 @@ void landing_forces_at(const landing_model *m, double delta, double s, double dd
                        double Fh, landing_forces *f)
 {
     f->Ft = landing_tyre_force(m, delta);
-    f->N = delta > 0 ? fmax(0.0, f->Ft + m->ct * dd) : 0.0;
+    f->N = landing_tyre_load(m, delta, dd);
     if (m->locked) {
         /* one body: the strut carries what the unsprung mass's equation needs */
         f->dd_acc = (m->M * LANDING_G - m->lift - f->N) / m->M;

@@ -44,6 +44,12 @@ int landing_model_init(landing_model *m, const shimmy_config *cfg, shimmy_error 
 double landing_air_force(const landing_model *m, double s);
 double landing_air_energy(const landing_model *m, double s);
 
+/* The tyre's load N at deflection delta and its rate: max(0, F_t + c_t delta') in contact. */
+double landing_tyre_load(const landing_model *m, double delta, double dd);
+
+/* 1 while the state is one the laws hold for: air left in the strut, a positive radius. */
+int landing_state_valid(const landing_model *m, double delta, double s);
+
 /* Tyre elastic force F_t(delta) (0 out of contact) and its energy. */
 double landing_tyre_force(const landing_model *m, double delta);
 double landing_tyre_energy(const landing_model *m, double delta);

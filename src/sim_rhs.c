@@ -92,9 +92,8 @@ double sim_slip(const sim_data *sd, const double *s)
 static void spot_of_state(const sim_data *sd, double t, const double *s, shimmy_spot *spot)
 {
     if (sd->landing) {
-        double delta = s[SIM_DELTA], Ft = landing_tyre_force(&sd->lm, delta);
-        double N = delta > 0 ? fmax(0.0, Ft + sd->lm.ct * s[SIM_DELTA_DOT]) : 0.0;
-        spot_at_load(sd->contact, N, spot);
+        spot_at_load(sd->contact, landing_tyre_load(&sd->lm, s[SIM_DELTA], s[SIM_DELTA_DOT]),
+                     spot);
     } else {
         sim_spot(sd, t, spot);
     }
@@ -191,6 +190,8 @@ int sim_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
     sim_loads l;
     for (int i = 0; i < NQ; i++)
         f[i] = s[NQ + i];
+    if (sd->landing && !landing_state_valid(&sd->lm, s[SIM_DELTA], s[SIM_STROKE]))
+        return 1; /* the strut has no air left or the tyre no radius: a smaller step */
     if (sim_eval(sd, t, s, &l, f + NQ) != 0)
         return 1; /* recoverable: CVODE retries with a smaller step */
     sim_energy_rates(sd, s, &l, f + 2 * NQ);

@@ -209,6 +209,12 @@ static void test_bottoming_and_bounce(void)
     CHECK(sum.bottomings >= 1 && sum.max_stroke > cfg.strut.stroke_max,
           "6 m/s bottoms the strut (%ld, stroke %g m)", sum.bottomings, sum.max_stroke);
     CHECK(isfinite(sum.energy_error) && sum.energy_error < 1e-3, "energy %g", sum.energy_error);
+    /* a tyre crushed to its rim: the solver's failure, with the vertical state, not a NaN */
+    const char *crush[] = {"landing.landing_sink_speed=20", "landing.landing_mass=1e6"};
+    cfg = rg1l(2, crush);
+    CHECK(shimmy_simulate(&cfg, NULL, &sum, &err) == SHIMMY_ESOLVER &&
+              strstr(err.message, "tyre deflection"),
+          "crushed: %s", err.message);
 }
 
 /* A two-pair force table of slope k_t is the linear tyre, to the bit. */
