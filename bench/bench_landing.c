@@ -1,5 +1,6 @@
 /* A landing touchdown (RG-1L, N(t) from the strut and tyre) against an RG-1 touchdown with a
- * given N, side by side in one run: the issue's goal is at most twice the cost.
+ * given N, side by side in one run (the goal: at most twice the cost). Both output every
+ * 0.5 ms; a finer grid costs its samples (about 0.45 us each).
  *
  * usage: bench_landing [REPEATS]   (default 9; the median wall time is reported) */
 #include <stdio.h>
@@ -62,13 +63,13 @@ int main(int argc, char **argv)
         const char *name, *file, *set;
     } cases[] = {
         {"RG-1, given N (examples/rg1.ini)", NULL, NULL},
-        {"RG-1L landing, output_step 5e-4", path, "run.output_step=5e-4"},
-        {"RG-1L landing, output_step 1e-4", path, NULL},
+        {"RG-1L landing (examples/rg1_landing.ini)", path, NULL},
+        {"RG-1L landing, output_step 1e-4", path, "run.output_step=1e-4"},
     };
     double base[2] = {0, 0};
     printf("2 s touchdowns, median of %d runs, one thread; ratio to RG-1 in the same mode\n",
            reps);
-    printf("%-36s %12s %12s %8s %8s %8s\n", "case", "summary, s", "+series, s", "ratio",
+    printf("%-40s %12s %12s %9s %6s %8s\n", "case", "summary, s", "+series, s", "ratio",
            "steps", "rhs");
     for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
         shimmy_config cfg;
@@ -81,7 +82,7 @@ int main(int argc, char **argv)
             base[0] = t_sum;
             base[1] = t_ser;
         }
-        printf("%-36s %12.4f %12.4f %4.2f/%-4.2f %6ld %8ld\n", cases[i].name, t_sum, t_ser,
+        printf("%-40s %12.4f %12.4f %4.2f/%-4.2f %6ld %8ld\n", cases[i].name, t_sum, t_ser,
                t_sum / base[0], t_ser / base[1], s.steps, s.rhs_evaluations);
     }
     return 0;

@@ -72,7 +72,9 @@ static void case_values(FILE *f, const shimmy_sweep *s, size_t c)
         fprintf(f, ",%s", shimmy_sweep_case_value(s, c, a));
 }
 
-/* The case giving the largest value of field(summary), or (size_t)-1. */
+/* The case giving the largest of load `which`, or (size_t)-1. Values within 1e-6 of each
+ * other (the integrator's tolerance: the vertical load does not feel the friction, but its
+ * sampled peak does in the seventh digit) count as equal: the first case names them. */
 static size_t largest(const shimmy_sweep *s, const case_result *res, int which)
 {
     size_t best = (size_t)-1;
@@ -80,7 +82,8 @@ static size_t largest(const shimmy_sweep *s, const case_result *res, int which)
     for (size_t c = 0; c < s->ncases; c++) {
         const shimmy_summary *m = &res[c].summary;
         double v[4] = {m->max_N, m->spinup_drag, m->springback_drag, m->max_abs_Fy};
-        if (res[c].status == SHIMMY_OK && isfinite(v[which]) && v[which] > bv) {
+        if (res[c].status == SHIMMY_OK && isfinite(v[which]) &&
+            (best == (size_t)-1 || v[which] > bv + 1e-6 * fabs(bv))) {
             bv = v[which];
             best = c;
         }

@@ -158,9 +158,11 @@ design = {r["load"]: r for r in csv.DictReader(open(d + "/design_loads.csv"))}
 points = list(csv.DictReader(open(d + "/loads.csv")))
 for load, col in (("vertical", "max_N"), ("spin-up drag (rearward)", "spinup_drag"),
                   ("spring-back drag (forward)", "springback_drag"), ("side", "max_abs_Fy")):
-    best = max(cases, key=lambda c: float(c[col]))
-    assert float(design[load]["value_N"]) == float(best[col]), load
-    assert design[load]["case"] == best["case"], load
+    top = max(float(c[col]) for c in cases)
+    named = cases[int(design[load]["case"])]  # the first case within 1e-6 of the largest
+    assert float(design[load]["value_N"]) == float(named[col]), load
+    assert float(named[col]) >= top * (1 - 1e-6), load
+    assert all(float(c[col]) < top * (1 - 1e-6) for c in cases[:int(named["case"])]), load
 assert len(points) == 3 * len(cases)
 corners = [p for p in points if p["envelope"] == "1"]
 assert 3 <= len(corners) <= len(points), len(corners)

@@ -81,8 +81,9 @@ def test_landing_sweep_loads(tmp_path, landing):
         "vertical", "spin-up drag (rearward)", "spring-back drag (forward)"]
     with open(d / "sweep.csv") as f:
         cases = list(csv.DictReader(f))
-    best = max(cases, key=lambda c: float(c["spinup_drag"]))
+    top = max(float(c["spinup_drag"]) for c in cases)
     spin = design[1]
-    assert float(spin["value_N"]) == float(best["spinup_drag"])
-    assert spin["case"] == best["case"] and spin["contact.f1"] == "0.8"
+    named = cases[int(spin["case"])]
+    assert float(spin["value_N"]) == float(named["spinup_drag"]) >= top * (1 - 1e-6)
+    assert spin["contact.f1"] == "0.8"
     assert os.path.getsize(d / "loads_envelope.png") > 1000
