@@ -259,6 +259,32 @@ static void test_tyre_table_and_laws(void)
     CHECK(landing_tyre_force(&m, -0.01) == 0.0, "no force off the runway");
 }
 
+/* A one-pair metering pin is the fixed orifice, to the bit; a pin that closes with stroke
+ * stiffens the end of the stroke; bearing friction heats the strut and keeps the balance. */
+static void test_pin_and_bearings(void)
+{
+    const char *fixed[] = {"run.t_end=0.4"};
+    const char *pin1[] = {"run.t_end=0.4", "strut.orifice_table=0:7.9e-4"};
+    const char *pin[] = {"run.t_end=0.4", "strut.orifice_table=0:7.9e-4, 0.2:7.9e-4, 0.4:3e-4"};
+    const char *bear[] = {"run.t_end=0.4", "strut.bearing_friction=0.1", "strut.bearing_lever=0.3",
+                          "strut.bearing_spacing=0.4", "run.rtol=1e-8", "run.atol=1e-12"};
+    shimmy_summary a, b, c, d;
+    shimmy_error err = {0};
+    shimmy_config ca = rg1l(1, fixed), cb = rg1l(2, pin1), cc = rg1l(2, pin), cd = rg1l(6, bear);
+    CHECK(isnan(cb.strut.orifice_area) && cb.strut.orifice_table.n == 1, "pin set");
+    CHECK(shimmy_simulate(&ca, NULL, &a, &err) == 0 && shimmy_simulate(&cb, NULL, &b, &err) == 0 &&
+              shimmy_simulate(&cc, NULL, &c, &err) == 0 && shimmy_simulate(&cd, NULL, &d, &err) == 0,
+          "runs: %s", err.message);
+    CHECK(a.max_stroke == b.max_stroke && a.steps == b.steps, "a constant pin is the orifice");
+    CHECK(c.max_stroke < a.max_stroke - 1e-3 && c.max_strut_force >= a.max_strut_force,
+          "a pin closing past 0.2 m stops the stroke sooner: %g < %g m (peak force %g, %g N, "
+          "reached before 0.2 m)",
+          c.max_stroke, a.max_stroke, c.max_strut_force, a.max_strut_force);
+    CHECK(d.max_stroke < a.max_stroke && d.energy_error < 1e-6,
+          "bearing friction: stroke %g < %g, energy %g", d.max_stroke, a.max_stroke,
+          d.energy_error);
+}
+
 /* The Jacobian's vertical columns against central differences of the right-hand side. */
 static void test_landing_jacobian(void)
 {
@@ -435,6 +461,7 @@ int main(void)
     test_appendix_d();
     test_bottoming_and_bounce();
     test_tyre_table_and_laws();
+    test_pin_and_bearings();
     test_landing_jacobian();
     test_save_restore();
     test_bad_input();
