@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "plot_internal.h"
 #include "shimmy.h"
 
 FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err)
@@ -109,6 +110,36 @@ int shimmy_gnuplot_commit(const char *script, int n, const char *const *tmp_path
         for (int i = 0; i < n; i++)
             remove(tmp_paths[i]);
     return rc;
+}
+
+int plot_pair_init(plot_pair *p, const char *dir, const char *const names[2],
+                   const char *title, const char *const what[2], const char *csv_path,
+                   shimmy_error *err)
+{
+    for (int i = 0; i < 2; i++) {
+        char t[1200];
+        snprintf(t, sizeof t, "%s: %s", title, what[i]);
+        if (shimmy_gnuplot_quote(p->qt[i], sizeof p->qt[i], t))
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "plots: title '%.80s' holds a line break: expected one line",
+                                    title);
+        int n = snprintf(p->png[i], sizeof p->png[i], "%s/%s", dir, names[i]);
+        if (n < 0 || (size_t)n >= sizeof p->png[i])
+            return shimmy_error_set(err, SHIMMY_EINVAL,
+                                    "plots: directory name too long: %.80s...", dir);
+        snprintf(p->tmp[i], sizeof p->tmp[i], "%s.%ld.tmp", p->png[i], (long)getpid());
+        if (shimmy_gnuplot_quote(p->q[i], sizeof p->q[i], p->tmp[i]))
+            return shimmy_error_set(err, SHIMMY_EINVAL, "plots: path too long: %.80s...", dir);
+    }
+    if (shimmy_gnuplot_quote(p->qcsv, sizeof p->qcsv, csv_path))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: path too long: %.80s...", csv_path);
+    return SHIMMY_OK;
+}
+
+int plot_pair_commit(const plot_pair *p, const char *script, shimmy_error *err)
+{
+    const char *tmps[2] = {p->tmp[0], p->tmp[1]}, *pngs[2] = {p->png[0], p->png[1]};
+    return shimmy_gnuplot_commit(script, 2, tmps, pngs, err);
 }
 
 int shimmy_gnuplot_quote(char *dst, size_t size, const char *s)

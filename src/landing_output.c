@@ -4,8 +4,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "plot_internal.h"
 #include "shimmy.h"
 
 /* A point label at (t, value in kN) of a load peak, if it exists. */
@@ -100,29 +100,16 @@ static char *landing_script(const shimmy_summary *sum, const char *q1, const cha
 int shimmy_write_landing_plots(const char *dir, const char *csv_path, const shimmy_summary *sum,
                                const char *title, shimmy_error *err)
 {
-    char png1[4096], png2[4096], tmp1[4200], tmp2[4200], q1[8500], q2[8500], qcsv[8500];
-    char t1[1200], t2[1200], qt1[2500], qt2[2500];
-    snprintf(t1, sizeof t1, "%s: loads at the axle", title ? title : "Landing");
-    snprintf(t2, sizeof t2, "%s: shock strut and tyre", title ? title : "Landing");
-    if (shimmy_gnuplot_quote(qt1, sizeof qt1, t1) || shimmy_gnuplot_quote(qt2, sizeof qt2, t2))
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "plots: title '%.80s' holds a line break: expected one line",
-                                title);
-    int n1 = snprintf(png1, sizeof png1, "%s/loads.png", dir);
-    int n2 = snprintf(png2, sizeof png2, "%s/strut.png", dir);
-    if (n1 < 0 || (size_t)n1 >= sizeof png1 || n2 < 0 || (size_t)n2 >= sizeof png2)
-        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: directory name too long: %.80s...",
-                                dir);
-    snprintf(tmp1, sizeof tmp1, "%s.%ld.tmp", png1, (long)getpid());
-    snprintf(tmp2, sizeof tmp2, "%s.%ld.tmp", png2, (long)getpid());
-    if (shimmy_gnuplot_quote(q1, sizeof q1, tmp1) || shimmy_gnuplot_quote(q2, sizeof q2, tmp2) ||
-        shimmy_gnuplot_quote(qcsv, sizeof qcsv, csv_path))
-        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: path too long: %.80s...", csv_path);
-    char *script = landing_script(sum, q1, q2, qt1, qt2, qcsv);
+    static const char *const names[2] = {"loads.png", "strut.png"};
+    static const char *const what[2] = {"loads at the axle", "shock strut and tyre"};
+    plot_pair pp;
+    int rc = plot_pair_init(&pp, dir, names, title ? title : "Landing", what, csv_path, err);
+    if (rc)
+        return rc;
+    char *script = landing_script(sum, pp.q[0], pp.q[1], pp.qt[0], pp.qt[1], pp.qcsv);
     if (!script)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
-    const char *tmps[2] = {tmp1, tmp2}, *pngs[2] = {png1, png2};
-    int status = shimmy_gnuplot_commit(script, 2, tmps, pngs, err);
+    int status = plot_pair_commit(&pp, script, err);
     free(script);
     return status;
 }

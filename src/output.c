@@ -4,11 +4,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
 #include "format_internal.h"
+#include "plot_internal.h"
 #include "shimmy.h"
 #include "summary_fields.h"
 
@@ -172,26 +172,14 @@ int shimmy_write_summary_json(const char *path, const shimmy_summary *s, const s
 int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double spinup_time,
                                  const char *title, shimmy_error *err)
 {
-    char png1[4096], png2[4096], tmp1[4200], tmp2[4200], q1[8500], q2[8500], qcsv[8500];
-    char t1[1200], t2[1200], qt1[2500], qt2[2500];
-    snprintf(t1, sizeof t1, "%s: translations, torsion and slip (cf. paper fig. 2)",
-             title ? title : "Touchdown");
-    snprintf(t2, sizeof t2, "%s: wheel accelerations (cf. paper fig. 3)",
-             title ? title : "Touchdown");
-    if (shimmy_gnuplot_quote(qt1, sizeof qt1, t1) || shimmy_gnuplot_quote(qt2, sizeof qt2, t2))
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "plots: title '%.80s' holds a line break: expected one line",
-                                title);
-    int n1 = snprintf(png1, sizeof png1, "%s/touchdown.png", dir);
-    int n2 = snprintf(png2, sizeof png2, "%s/accelerations.png", dir);
-    if (n1 < 0 || (size_t)n1 >= sizeof png1 || n2 < 0 || (size_t)n2 >= sizeof png2)
-        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: directory name too long: %.80s...",
-                                dir);
-    snprintf(tmp1, sizeof tmp1, "%s.%ld.tmp", png1, (long)getpid());
-    snprintf(tmp2, sizeof tmp2, "%s.%ld.tmp", png2, (long)getpid());
-    if (shimmy_gnuplot_quote(q1, sizeof q1, tmp1) || shimmy_gnuplot_quote(q2, sizeof q2, tmp2) ||
-        shimmy_gnuplot_quote(qcsv, sizeof qcsv, csv_path))
-        return shimmy_error_set(err, SHIMMY_EINVAL, "plots: path too long: %.80s...", csv_path);
+    static const char *const names[2] = {"touchdown.png", "accelerations.png"};
+    static const char *const what[2] = {"translations, torsion and slip (cf. paper fig. 2)",
+                                        "wheel accelerations (cf. paper fig. 3)"};
+    plot_pair pp;
+    int rc = plot_pair_init(&pp, dir, names, title ? title : "Touchdown", what, csv_path, err);
+    if (rc)
+        return rc;
+    const char *q1 = pp.q[0], *q2 = pp.q[1], *qt1 = pp.qt[0], *qt2 = pp.qt[1], *qcsv = pp.qcsv;
     char mark[256] = "";
     if (isfinite(spinup_time))
         snprintf(mark, sizeof mark,
@@ -232,8 +220,7 @@ int shimmy_write_touchdown_plots(const char *dir, const char *csv_path, double s
              "unset multiplot\n"
              "set output\n",
              q1, mark, qt1, qcsv, qcsv, qcsv, qcsv, q2, qt2, qcsv, qcsv);
-    const char *tmps[2] = {tmp1, tmp2}, *pngs[2] = {png1, png2};
-    int status = shimmy_gnuplot_commit(script, 2, tmps, pngs, err);
+    int status = plot_pair_commit(&pp, script, err);
     free(script);
     return status;
 }
