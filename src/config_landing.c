@@ -106,12 +106,10 @@ static int strut_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_se
     default_value(sec, seen, "stop_stiffness", &s->stop_stiffness, 1e9);
     default_value(sec, seen, "stop_damping_ratio", &s->stop_damping_ratio, 0.5);
     default_value(sec, seen, "bearing_friction", &s->bearing_friction, 0.0);
-    bool pin = cfg_given(sec, seen, "orifice_table"), area = cfg_given(sec, seen, "orifice_area");
-    if (pin && area)
-        return cfg_conflict(sec, seen, "orifice_area", "orifice_table", err);
-    if (!pin && !area)
-        return cfg_missing(sec, seen, "orifice_area", " (or orifice_table)", err);
-    if (pin)
+    if ((rc = cfg_exactly_one(sec, seen, "orifice_area", "orifice_table", " (or orifice_table)",
+                              err)))
+        return rc;
+    if (cfg_given(sec, seen, "orifice_table"))
         s->orifice_area = NAN;
     if (s->bearing_friction > 0) {
         if (!cfg_given(sec, seen, "bearing_lever"))
@@ -160,12 +158,10 @@ static int tyre_vertical_finish(const cfg_section *sec, shimmy_config *cfg, cons
 {
     shimmy_tyre_vertical *t = &cfg->tyre_vertical;
     int rc;
-    bool table = cfg_given(sec, seen, "force_table"), k = cfg_given(sec, seen, "stiffness");
-    if (table && k)
-        return cfg_conflict(sec, seen, "stiffness", "force_table", err);
-    if (!table && !k)
-        return cfg_missing(sec, seen, "stiffness", " (or force_table)", err);
-    if (table) {
+    if ((rc = cfg_exactly_one(sec, seen, "stiffness", "force_table", " (or force_table)", err)) ||
+        (rc = cfg_exactly_one(sec, seen, "damping_ratio", "damping", " (or damping)", err)))
+        return rc;
+    if (cfg_given(sec, seen, "force_table")) {
         const shimmy_table *f = &t->force_table;
         int line = seen->line[cfg_key_index(sec, "force_table")];
         if (f->n < 2 || f->x[0] != 0.0 || f->y[0] != 0.0)
@@ -181,12 +177,7 @@ static int tyre_vertical_finish(const cfg_section *sec, shimmy_config *cfg, cons
                                         seen->file, line, i + 1, f->x[i], f->y[i]);
         t->stiffness = NAN;
     }
-    bool c = cfg_given(sec, seen, "damping"), z = cfg_given(sec, seen, "damping_ratio");
-    if (c && z)
-        return cfg_conflict(sec, seen, "damping", "damping_ratio", err);
-    if (!c && !z && (rc = cfg_missing(sec, seen, "damping_ratio", " (or damping)", err)))
-        return rc;
-    if (c)
+    if (cfg_given(sec, seen, "damping"))
         t->damping_ratio = NAN;
     default_value(sec, seen, "radius_factor", &t->radius_factor, 1.0);
     return SHIMMY_OK;

@@ -165,16 +165,22 @@ bool cfg_given(const cfg_section *sec, const cfg_seen *seen, const char *key)
     return seen->line[cfg_key_index(sec, key)] > 0;
 }
 
+int cfg_exactly_one(const cfg_section *sec, const cfg_seen *seen, const char *k1, const char *k2,
+                    const char *why, shimmy_error *err)
+{
+    bool a = cfg_given(sec, seen, k1), b = cfg_given(sec, seen, k2);
+    if (a && b)
+        return cfg_conflict(sec, seen, k1, k2, err);
+    if (!a && !b)
+        return cfg_missing(sec, seen, k1, why, err);
+    return SHIMMY_OK;
+}
+
 /* A scalar or its table against load: exactly one of them. */
 int cfg_scalar_or_table(const cfg_section *sec, const cfg_seen *seen, const char *scalar,
                            const char *table, shimmy_error *err)
 {
-    bool s = cfg_given(sec, seen, scalar), t = cfg_given(sec, seen, table);
-    if (s && t)
-        return cfg_conflict(sec, seen, scalar, table, err);
-    if (!s && !t)
-        return cfg_missing(sec, seen, scalar, " (or its table against load)", err);
-    return SHIMMY_OK;
+    return cfg_exactly_one(sec, seen, scalar, table, " (or its table against load)", err);
 }
 
 
