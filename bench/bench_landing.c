@@ -1,6 +1,6 @@
 /* A landing touchdown (RG-1L, N(t) from the strut and tyre) against an RG-1 touchdown with a
  * given N, side by side in one run (the goal: at most twice the cost). Both output every
- * 0.5 ms; a finer grid costs its samples (about 0.45 us each).
+ * 0.5 ms; a finer grid costs its samples (about 0.55 us each).
  *
  * usage: bench_landing [REPEATS]   (default 9; the median wall time is reported) */
 #include <stdio.h>

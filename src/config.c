@@ -15,6 +15,7 @@
 #include "config_internal.h"
 #include "format_internal.h"
 #include "gear_internal.h"
+#include "landing_internal.h"
 #include "spot_laws.h"
 
 #define NAN_INIT (0.0 / 0.0)
@@ -246,7 +247,7 @@ int shimmy_config_load_string(const char *text, const char *name, int need, shim
     if (status == SHIMMY_OK && isnan(cfg->contact.spot.N)) /* load = landing, no normal_load */
         cfg->contact.spot.N =
             cfg->has_landing && cfg->has_gear
-                ? (shimmy_landing_sprung_mass(cfg) + cfg->gear.m) * 9.80665
+                ? (shimmy_landing_sprung_mass(cfg) + cfg->gear.m) * LANDING_G
                 : 0.0;
     if (status == SHIMMY_OK) {
         gear_resolve_damping(&cfg->gear);
@@ -533,7 +534,7 @@ static int landing_check(const shimmy_config *cfg, shimmy_error *err)
     if (!(s->air_pressure > s->atmospheric_pressure))
         return shimmy_error_set(err, SHIMMY_ECONFIG,
                                 "%s: [strut] air_pressure = %g Pa: expected more than "
-                                "atmospheric_pressure = %g Pa",
+                                "atmospheric_pressure = %g Pa (absolute pressures)",
                                 f, s->air_pressure, s->atmospheric_pressure);
     return SHIMMY_OK;
 }

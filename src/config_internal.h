@@ -84,6 +84,9 @@ int cfg_unused(const cfg_section *sec, const cfg_seen *seen, const char *key, co
 bool cfg_given(const cfg_section *sec, const cfg_seen *seen, const char *key);
 int cfg_scalar_or_table(const cfg_section *sec, const cfg_seen *seen, const char *scalar,
                         const char *table, shimmy_error *err);
+/* A double key left out takes its documented default (docs/config.md). */
+void cfg_default(const cfg_section *sec, const cfg_seen *seen, const char *key, double *place,
+                 double value);
 /* Exactly one of two alternatives given (why: the missing message's note on k1). */
 int cfg_exactly_one(const cfg_section *sec, const cfg_seen *seen, const char *k1, const char *k2,
                     const char *why, shimmy_error *err);

@@ -10,14 +10,6 @@
 static const char *const weight_names[] = {"landing", "takeoff", NULL};
 static const char *const yes_no[] = {"no", "yes", NULL};
 
-/* A key left out takes its documented default (docs/config.md). */
-static void default_value(const cfg_section *sec, const cfg_seen *seen, const char *key,
-                          double *place, double value)
-{
-    if (!cfg_given(sec, seen, key))
-        *place = value;
-}
-
 /* ---------------------------------------------------------------------------------------- */
 /* [landing]                                                                                */
 
@@ -42,9 +34,9 @@ static int landing_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_
     shimmy_landing *l = &cfg->landing;
     if (!cfg_given(sec, seen, "weight"))
         l->weight = SHIMMY_WEIGHT_LANDING;
-    default_value(sec, seen, "landing_sink_speed", &l->landing_sink_speed, 3.05);
-    default_value(sec, seen, "takeoff_sink_speed", &l->takeoff_sink_speed, 1.83);
-    default_value(sec, seen, "lift_ratio", &l->lift_ratio, 1.0);
+    cfg_default(sec, seen, "landing_sink_speed", &l->landing_sink_speed, 3.05);
+    cfg_default(sec, seen, "takeoff_sink_speed", &l->takeoff_sink_speed, 1.83);
+    cfg_default(sec, seen, "lift_ratio", &l->lift_ratio, 1.0);
     if (!cfg_given(sec, seen, "takeoff_mass")) {
         if (l->weight == SHIMMY_WEIGHT_TAKEOFF)
             return cfg_missing(sec, seen, "takeoff_mass", " (weight = takeoff)", err);
@@ -102,10 +94,10 @@ static int strut_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_se
     int rc = SHIMMY_OK;
     if (!cfg_given(sec, seen, "locked"))
         s->locked = 0;
-    default_value(sec, seen, "atmospheric_pressure", &s->atmospheric_pressure, 101325.0);
-    default_value(sec, seen, "stop_stiffness", &s->stop_stiffness, 1e9);
-    default_value(sec, seen, "stop_damping_ratio", &s->stop_damping_ratio, 0.5);
-    default_value(sec, seen, "bearing_friction", &s->bearing_friction, 0.0);
+    cfg_default(sec, seen, "atmospheric_pressure", &s->atmospheric_pressure, 101325.0);
+    cfg_default(sec, seen, "stop_stiffness", &s->stop_stiffness, 1e9);
+    cfg_default(sec, seen, "stop_damping_ratio", &s->stop_damping_ratio, 0.5);
+    cfg_default(sec, seen, "bearing_friction", &s->bearing_friction, 0.0);
     if ((rc = cfg_exactly_one(sec, seen, "orifice_area", "orifice_table", " (or orifice_table)",
                               err)))
         return rc;
@@ -126,6 +118,7 @@ static int strut_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_se
         s->bearing_lever = 0.0;
         s->bearing_spacing = 1.0;
     }
+    /* config.c checks it again after overrides; here the file's line can be named */
     if (!(s->air_pressure > s->atmospheric_pressure))
         rc = shimmy_error_set(err, SHIMMY_ECONFIG,
                               "%s:%d: [strut] air_pressure = %g Pa: expected more than "
@@ -179,7 +172,7 @@ static int tyre_vertical_finish(const cfg_section *sec, shimmy_config *cfg, cons
     }
     if (cfg_given(sec, seen, "damping"))
         t->damping_ratio = NAN;
-    default_value(sec, seen, "radius_factor", &t->radius_factor, 1.0);
+    cfg_default(sec, seen, "radius_factor", &t->radius_factor, 1.0);
     return SHIMMY_OK;
 }
 

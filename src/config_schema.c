@@ -165,6 +165,13 @@ bool cfg_given(const cfg_section *sec, const cfg_seen *seen, const char *key)
     return seen->line[cfg_key_index(sec, key)] > 0;
 }
 
+void cfg_default(const cfg_section *sec, const cfg_seen *seen, const char *key, double *place,
+                 double value)
+{
+    if (!cfg_given(sec, seen, key))
+        *place = value;
+}
+
 int cfg_exactly_one(const cfg_section *sec, const cfg_seen *seen, const char *k1, const char *k2,
                     const char *why, shimmy_error *err)
 {

@@ -186,12 +186,9 @@ static int run_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen
                       shimmy_error *err)
 {
     /* Documented defaults of the numerical settings (docs/config.md). */
-    if (!cfg_given(sec, seen, "rtol"))
-        cfg->run.rtol = 1e-8;
-    if (!cfg_given(sec, seen, "atol"))
-        cfg->run.atol = 1e-10;
-    if (!cfg_given(sec, seen, "output_step"))
-        cfg->run.output_step = 1e-3;
+    cfg_default(sec, seen, "rtol", &cfg->run.rtol, 1e-8);
+    cfg_default(sec, seen, "atol", &cfg->run.atol, 1e-10);
+    cfg_default(sec, seen, "output_step", &cfg->run.output_step, 1e-3);
     return SHIMMY_OK;
 }
 

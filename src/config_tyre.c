@@ -43,8 +43,7 @@ static int tyre_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_see
      * 1..100 m/s in 400 steps. */
     if (!seen->line[cfg_key_index(sec, "model")])
         t->model = SHIMMY_TYRE_SCHLIPPE;
-    if (!seen->line[cfg_key_index(sec, "tread_damping")])
-        t->tread_damping = 0;
+    cfg_default(sec, seen, "tread_damping", &t->tread_damping, 0);
     if (!seen->line[cfg_key_index(sec, "locked")])
         t->locked = SHIMMY_LOCK_NONE;
     int twist_line = seen->line[cfg_key_index(sec, "twist_coefficient")];
@@ -60,10 +59,8 @@ static int tyre_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_see
                                 seen->file, twist_line);
     if (!twist_line)
         t->twist_coefficient = NAN;
-    if (!seen->line[cfg_key_index(sec, "speed_min")])
-        t->speed_min = 1;
-    if (!seen->line[cfg_key_index(sec, "speed_max")])
-        t->speed_max = 100;
+    cfg_default(sec, seen, "speed_min", &t->speed_min, 1);
+    cfg_default(sec, seen, "speed_max", &t->speed_max, 100);
     if (!seen->line[cfg_key_index(sec, "speed_count")])
         t->speed_count = 400;
     if (!(t->speed_max > t->speed_min))

@@ -105,15 +105,27 @@ double landing_tyre_energy(const landing_model *m, double delta)
     return e;
 }
 
+/* How far the strut is past an end stop: < 0 past the top one, > 0 past s_max, else 0. */
+static double stop_penetration(const landing_model *m, double s)
+{
+    return s < 0 ? s : (s > m->smax ? s - m->smax : 0.0);
+}
+
 double landing_stop_energy(const landing_model *m, double s)
 {
-    double pen = s < 0 ? s : (s > m->smax ? s - m->smax : 0.0);
+    double pen = stop_penetration(m, s);
     return 0.5 * m->k_stop * pen * pen;
+}
+
+/* N of an elastic force Ft: its damping added, never pulling, nothing off the runway. */
+static double tyre_load(const landing_model *m, double delta, double Ft, double dd)
+{
+    return delta > 0 ? fmax(0.0, Ft + m->ct * dd) : 0.0;
 }
 
 double landing_tyre_load(const landing_model *m, double delta, double dd)
 {
-    return delta > 0 ? fmax(0.0, landing_tyre_force(m, delta) + m->ct * dd) : 0.0;
+    return tyre_load(m, delta, landing_tyre_force(m, delta), dd);
 }
 
 int landing_state_valid(const landing_model *m, double delta, double s)
@@ -137,7 +149,7 @@ void landing_forces_at(const landing_model *m, double delta, double s, double dd
                        double Fh, landing_forces *f)
 {
     f->Ft = landing_tyre_force(m, delta);
-    f->N = landing_tyre_load(m, delta, dd);
+    f->N = tyre_load(m, delta, f->Ft, dd);
     if (m->locked) {
         /* one body: the strut carries what the unsprung mass's equation needs */
         f->dd_acc = (m->M * LANDING_G - m->lift - f->N) / m->M;
@@ -149,11 +161,12 @@ void landing_forces_at(const landing_model *m, double delta, double s, double dd
     f->Fair = landing_air_force(m, s);
     double A = orifice_area(m, s, ds);
     f->Foil = m->oil * ds * fabs(ds) / (A * A);
+    double pen = stop_penetration(m, s), Fstop = m->k_stop * pen + m->c_stop * ds;
     f->Fstop = 0.0;
-    if (s < 0) /* the top stop pulls the masses together, never apart */
-        f->Fstop = fmin(0.0, m->k_stop * s + m->c_stop * ds);
-    else if (s > m->smax) /* the bottom stop pushes them apart */
-        f->Fstop = fmax(0.0, m->k_stop * (s - m->smax) + m->c_stop * ds);
+    if (pen < 0) /* the top stop pulls the masses together, never apart */
+        f->Fstop = fmin(0.0, Fstop);
+    else if (pen > 0) /* the bottom stop pushes them apart */
+        f->Fstop = fmax(0.0, Fstop);
     f->Fbear = 0.0;
     if (m->mu_b > 0) {
         /* bearing loads of a horizontal load Fh at the axle, lever and spacing at stroke s */
@@ -179,11 +192,7 @@ void landing_dissipation(const landing_model *m, const landing_forces *f, double
                          double s, double dd, double ds, double *strut, double *tyre)
 {
     /* what the strut's force does beyond its elastic parts (air, stop springs) */
-    double spring = 0.0;
-    if (s < 0)
-        spring = m->k_stop * s;
-    else if (s > m->smax)
-        spring = m->k_stop * (s - m->smax);
+    double spring = m->k_stop * stop_penetration(m, s);
     *strut = m->locked ? 0.0 : (f->Fs - f->Fair - spring) * ds;
     *tyre = delta > 0 ? (f->N - f->Ft) * dd : 0.0;
 }

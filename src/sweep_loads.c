@@ -72,6 +72,21 @@ static void case_values(FILE *f, const shimmy_sweep *s, size_t c)
         fprintf(f, ",%s", shimmy_sweep_case_value(s, c, a));
 }
 
+enum { DESIGN_LOADS = 4 };
+static const char *const design_names[DESIGN_LOADS] = {
+    "vertical", "spin-up drag (rearward)", "spring-back drag (forward)", "side"};
+
+/* Design load `which` of a summary: its value, the vertical load then, its time. */
+static void design_load(const shimmy_summary *m, int which, double out[3])
+{
+    const double v[DESIGN_LOADS][3] = {{m->max_N, m->max_N, m->t_max_N},
+                                       {m->spinup_drag, m->N_at_spinup_drag, m->t_spinup_drag},
+                                       {m->springback_drag, m->N_at_springback, m->t_springback},
+                                       {m->max_abs_Fy, m->N_at_max_Fy, m->t_max_Fy}};
+    for (int i = 0; i < 3; i++)
+        out[i] = v[which][i];
+}
+
 /* The case giving the largest of load `which`, or (size_t)-1. Values within 1e-6 of each
  * other (the integrator's tolerance: the vertical load does not feel the friction, but its
  * sampled peak does in the seventh digit) count as equal: the first case names them. */
@@ -80,11 +95,11 @@ static size_t largest(const shimmy_sweep *s, const case_result *res, int which)
     size_t best = (size_t)-1;
     double bv = -INFINITY;
     for (size_t c = 0; c < s->ncases; c++) {
-        const shimmy_summary *m = &res[c].summary;
-        double v[4] = {m->max_N, m->spinup_drag, m->springback_drag, m->max_abs_Fy};
-        if (res[c].status == SHIMMY_OK && isfinite(v[which]) &&
-            (best == (size_t)-1 || v[which] > bv + 1e-6 * fabs(bv))) {
-            bv = v[which];
+        double v[3];
+        design_load(&res[c].summary, which, v);
+        if (res[c].status == SHIMMY_OK && isfinite(v[0]) &&
+            (best == (size_t)-1 || v[0] > bv + 1e-6 * fabs(bv))) {
+            bv = v[0];
             best = c;
         }
     }
@@ -100,26 +115,21 @@ static int write_design(const shimmy_sweep *s, const char *dir, const case_resul
     FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
     if (!f)
         return err ? err->status : SHIMMY_EIO;
-    static const char *const names[4] = {"vertical", "spin-up drag (rearward)",
-                                          "spring-back drag (forward)", "side"};
     fputs("load,value_N,vertical_N,time_s,case", f);
     for (int a = 0; a < s->naxes; a++)
         fprintf(f, ",%s", s->axis[a].key);
     fputc('\n', f);
-    for (int w = 0; w < 4; w++) {
+    for (int w = 0; w < DESIGN_LOADS; w++) {
         size_t c = largest(s, res, w);
         if (c == (size_t)-1)
             continue;
-        const shimmy_summary *m = &res[c].summary;
-        double v[4] = {m->max_N, m->spinup_drag, m->springback_drag, m->max_abs_Fy};
-        double N[4] = {m->max_N, m->N_at_spinup_drag, m->N_at_springback, m->N_at_max_Fy};
-        double t[4] = {m->t_max_N, m->t_spinup_drag, m->t_springback, m->t_max_Fy};
-        fprintf(f, "%s,", names[w]);
-        shimmy_fprint_double(f, v[w]);
-        fputc(',', f);
-        shimmy_fprint_double(f, N[w]);
-        fputc(',', f);
-        shimmy_fprint_double(f, t[w]);
+        double v[3];
+        design_load(&res[c].summary, w, v);
+        fprintf(f, "%s", design_names[w]);
+        for (int i = 0; i < 3; i++) {
+            fputc(',', f);
+            shimmy_fprint_double(f, v[i]);
+        }
         fprintf(f, ",%zu", c);
         case_values(f, s, c);
         fputc('\n', f);
