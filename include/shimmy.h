@@ -608,18 +608,43 @@ int shimmy_column_index(const char *name);
 /* When the wheel spun up (the slip reached the threshold of docs/model.md §3), NaN if not yet. */
 double shimmy_sim_spinup_time(const shimmy_sim *sim);
 
-/* Inputs that may change between steps; each change restarts the integrator there. */
+/* Inputs that may change between steps; a change holds from the current time on and the
+ * integrator starts afresh there (at the next advance, step or sample). */
 typedef enum {
-    SHIMMY_INPUT_SPEED = 0,      /* aircraft speed V, m/s, > 0 */
-    SHIMMY_INPUT_NORMAL_LOAD = 1 /* normal load N, N, >= 0; NaN: the model's load law again
-                                    (refused by a landing model: its tyre makes N) */
+    SHIMMY_INPUT_SPEED = 0,       /* aircraft speed V, m/s, > 0 */
+    SHIMMY_INPUT_NORMAL_LOAD = 1, /* normal load N, N, >= 0; NaN: the model's load law again
+                                     (refused by a landing model: its tyre makes N) */
+    SHIMMY_INPUT_ATTACHMENT_Z = 2, /* landing model: height of the gear's attachment above its
+                                      height at touchdown, m, + up (docs/fmu.md) */
+    SHIMMY_INPUT_ATTACHMENT_VZ = 3 /* its vertical velocity, m/s, + up (-v_sink at touchdown) */
 } shimmy_input;
 
-/* Set an input from the current time on. */
+/* Set an input from the current time on. Setting the attachment's height or velocity hands
+ * the sprung mass to the caller's airframe (shimmy_sim_set_attachment). */
 int shimmy_sim_set_input(shimmy_sim *sim, shimmy_input input, double value, shimmy_error *err);
 
-/* The value an input has now (the load law's value at the current time if not set). */
+/* The value an input has now (the load law's value at the current time if not set; the
+ * attachment's height and velocity from the state, NaN for a given-load model). */
 double shimmy_sim_input(const shimmy_sim *sim, shimmy_input input);
+
+/* Drive the landing model's attachment from now on: height z (m, + up, 0 at touchdown) and
+ * velocity vz (m/s), held at that velocity until the next input; the stroke follows and the
+ * strut force acts on the caller's airframe. NaN, NaN: the model's own sprung mass again. */
+int shimmy_sim_set_attachment(shimmy_sim *sim, double z, double vz, shimmy_error *err);
+
+/* 1 while the caller drives the attachment. */
+int shimmy_sim_driven(const shimmy_sim *sim);
+
+/* Integrate on towards t_bound (INFINITY: no bound) and show the state at t (now <= t <=
+ * t_bound), interpolated: the integrator may run past t. Calls with the same bound take the
+ * steps of one shimmy_sim_advance to it and show its samples at the same times, so that a
+ * co-simulation's communication points leave the trajectory alone. An advance or a step after
+ * a sample starts the integrator afresh at the sample. */
+int shimmy_sim_sample_at(shimmy_sim *sim, double t, double t_bound, shimmy_error *err);
+
+/* Times the tyre left the runway, the strut reached s_max (landing model; 0 otherwise). */
+long shimmy_sim_liftoffs(const shimmy_sim *sim);
+long shimmy_sim_bottomings(const shimmy_sim *sim);
 
 /* Work counters since the last reset. */
 typedef struct {
@@ -640,6 +665,43 @@ int shimmy_sim_save(const shimmy_sim *sim, void *buf, size_t size, size_t *writt
  * advancing from it is bit-identical to advancing the saved simulation. Costs as much as the
  * integration since the last restart (reset or input change) that it replays. */
 int shimmy_sim_restore(shimmy_sim *sim, const void *buf, size_t size, shimmy_error *err);
+
+/* ============================================================================================
+ * The equations for an outside integrator (Model Exchange; docs/simulation.md)
+ *
+ * The simulation's view (t, x) is set by the caller; rates, outputs and event indicators are
+ * those of the view. x: x, y, gamma, beta, their rates (beta_dot physical), the work of the
+ * aircraft, friction and damping dissipation, and for a landing model delta, stroke,
+ * delta_dot, stroke_dot, strut and tyre dissipation, less the stroke and its rate while the
+ * attachment is driven. An advance after a view starts the integrator afresh there.
+ * ========================================================================================== */
+
+/* Entries of x (11, 17, or 15 with the attachment driven). */
+int shimmy_sim_ode_count(const shimmy_sim *sim);
+
+/* Name of entry i of x (the column name where there is one), NULL out of range. */
+const char *shimmy_sim_ode_name(const shimmy_sim *sim, int i);
+
+/* x now. */
+void shimmy_sim_ode_state(const shimmy_sim *sim, double *x);
+
+/* Set the view to (t, x) (finite values; t may go back). */
+int shimmy_sim_set_view(shimmy_sim *sim, double t, const double *x, shimmy_error *err);
+
+/* dx/dt at the view; SHIMMY_ESOLVER where the laws do not hold (no air left in the strut, M(q)
+ * not positive definite). */
+int shimmy_sim_rates(shimmy_sim *sim, double *xdot, shimmy_error *err);
+
+/* Event indicators: 1, or 3 for a landing model. */
+int shimmy_sim_event_count(const shimmy_sim *sim);
+
+/* Their values at the view: w - w_spin-up (spin-up ends where it falls through 0), and for a
+ * landing model delta (the tyre touches or leaves) and s - s_max (the strut bottoms). */
+int shimmy_sim_event_indicators(shimmy_sim *sim, double *g, shimmy_error *err);
+
+/* At an event: take the view's discrete changes (spin-up, lift-off, bottoming counts);
+ * *changed (may be NULL) is 1 if one happened. */
+int shimmy_sim_event_update(shimmy_sim *sim, int *changed, shimmy_error *err);
 
 /* ============================================================================================
  * Touchdown runs: the driver over the simulation that fills the summary and the time series

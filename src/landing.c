@@ -47,6 +47,7 @@ int landing_model_init(landing_model *m, const shimmy_config *cfg, shimmy_error 
                                 m->ms, m->mu, m->Va0, m->Aa * m->smax, m->kt);
     /* at rest in the air the top stop holds the strut against its preload, in tension
      * m_u L / M (with lift equal to the weight, m_u g) */
+    m->driven = 0;
     m->s0 = 0.0;
     if (!m->locked) {
         double Fs = -m->mu * m->lift / m->M;
@@ -151,8 +152,9 @@ void landing_forces_at(const landing_model *m, double delta, double s, double dd
     f->Ft = landing_tyre_force(m, delta);
     f->N = tyre_load(m, delta, f->Ft, dd);
     if (m->locked) {
-        /* one body: the strut carries what the unsprung mass's equation needs */
-        f->dd_acc = (m->M * LANDING_G - m->lift - f->N) / m->M;
+        /* one body: the strut carries what the unsprung mass's equation needs; a driven
+         * attachment does not accelerate over a step */
+        f->dd_acc = m->driven ? 0.0 : (m->M * LANDING_G - m->lift - f->N) / m->M;
         f->ds_acc = 0.0;
         f->Fs = m->mu * f->dd_acc - m->mu * LANDING_G + f->N;
         f->Fair = f->Foil = f->Fstop = f->Fbear = 0.0;
@@ -177,13 +179,18 @@ void landing_forces_at(const landing_model *m, double delta, double s, double dd
     }
     f->Fs = f->Fair + f->Foil + f->Fstop + f->Fbear;
     f->dd_acc = (m->mu * LANDING_G + f->Fs - f->N) / m->mu;
-    f->ds_acc = (m->ms * LANDING_G - m->lift - f->Fs) / m->ms - f->dd_acc;
+    if (m->driven)
+        f->ds_acc = -f->dd_acc;
+    else
+        f->ds_acc = (m->ms * LANDING_G - m->lift - f->Fs) / m->ms - f->dd_acc;
 }
 
 double landing_energy(const landing_model *m, double delta, double s, double dd, double ds)
 {
-    double kinetic = 0.5 * m->mu * dd * dd + 0.5 * m->ms * (dd + ds) * (dd + ds);
-    double gravity = -m->mu * LANDING_G * delta - (m->ms * LANDING_G - m->lift) * (delta + s);
+    /* a driven attachment's airframe is not ours: its work enters as the aircraft's */
+    double ms = m->driven ? 0.0 : m->ms, load = m->driven ? 0.0 : m->ms * LANDING_G - m->lift;
+    double kinetic = 0.5 * m->mu * dd * dd + 0.5 * ms * (dd + ds) * (dd + ds);
+    double gravity = -m->mu * LANDING_G * delta - load * (delta + s);
     double strut = m->locked ? 0.0 : landing_air_energy(m, s) + landing_stop_energy(m, s);
     return kinetic + gravity + strut + landing_tyre_energy(m, delta);
 }

@@ -28,6 +28,8 @@ typedef struct {
     double R0, kt, ct, rfac;
     const shimmy_table *Ft_table; /* NULL: linear k_t */
     double s0;                 /* stroke at rest in the air on the top stop (slightly < 0) */
+    int driven;                /* the attachment's motion is given: the sprung mass is the
+                                  airframe's, not accelerating over a step (s'' = -delta'') */
 } landing_model;
 
 /* Forces of one vertical state. */

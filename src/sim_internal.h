@@ -109,6 +109,14 @@ int sim_cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *use
                   N_Vector t2, N_Vector t3);
 int sim_cvode_root(sunrealtype t, N_Vector y, sunrealtype *gout, void *user);
 
+/* Rates of a physical state at t: what CVODE integrates; non-zero where the laws do not hold
+ * (no air left, no radius, M(q) not positive definite). */
+int sim_rates(sim_data *sd, double t, const double *s, double *f);
+
+/* With the attachment driven: the stroke and its rate of the attachment at t (height z set at
+ * t_attach, velocity vz held) and the tyre's deflection in s. */
+void sim_attach_stroke(const shimmy_sim *sim, double t, double *s);
+
 /* CVODE's state to the physical one (betad = u + spin_shift). */
 void sim_to_physical(const sim_data *sd, const double *cv, double *s);
 
@@ -117,7 +125,7 @@ double sim_spinup_slip(const shimmy_config *cfg);
 
 /* ---- simulation.c: the handles (private to the simulation files) ---- */
 
-enum { OP_ADVANCE = 1, OP_STEP = 2 };
+enum { OP_ADVANCE = 1, OP_STEP = 2, OP_SAMPLE = 3 };
 
 struct shimmy_model {
     shimmy_config cfg;
@@ -129,7 +137,8 @@ struct shimmy_model {
     unsigned long long fingerprint;
 };
 
-/* One integrator call sequence since the last restart. */
+/* One integrator call sequence since the last restart (OP_SAMPLE: t_stop is the bound, step
+ * the sample's time). */
 typedef struct {
     int32_t kind, pad;
     double t_stop, step;
@@ -140,9 +149,13 @@ typedef struct {
 typedef struct {
     double t, s[NSIM_MAX];
     double V, N_input, t_spinup, e0;
-    int32_t spun_up, pad;
+    int32_t spun_up;
+    int32_t driven;               /* the airframe moves the attachment (an input) */
+    double attach_z, attach_vz, t_attach; /* its height and velocity, set at t_attach */
     double t_liftoff;             /* the tyre first left the runway (NaN: not yet) */
     int64_t liftoffs, bottomings; /* the tyre left the runway, the strut reached s_max */
+    int32_t in_contact, past_stop; /* for events of an outside integrator: the tyre on the
+                                      runway, the strut past s_max */
     int64_t done[3];          /* steps, rhs and Jacobian evaluations of earlier integrators */
     int64_t n_friction, n_jac, n_out;
 } sim_point;
@@ -161,6 +174,8 @@ struct shimmy_sim {
     size_t nops, cap;
     int dq_jacobian;
     int failed; /* the integrator failed: nothing but a reset or restore */
+    int stale;  /* inputs or the state changed since the integrator started: restart first */
+    double bound; /* the stop time the integrator was last given (INFINITY: none) */
 };
 
 /* A model of cfg with a borrowed law, or (friction NULL) its own, prepared for the aspects of
@@ -181,6 +196,13 @@ int advance_calls(shimmy_sim *sim, double t_stop, double step, const shimmy_samp
 
 /* One CVode step not past t_limit. */
 int step_call(shimmy_sim *sim, double t_limit, shimmy_error *err);
+
+/* The CVode calls of a sample at time t towards the bound (sample_at). */
+int sample_calls(shimmy_sim *sim, double t, double bound, long *ncalls, shimmy_error *err);
+
+/* Start the integrator afresh at now if inputs or the state changed, or if it is past now
+ * (after samples) where a call needs it at now. */
+int integrator_ready(shimmy_sim *sim, int need_at_now, shimmy_error *err);
 
 /* Append a call to the log of calls since the base. */
 int log_op(shimmy_sim *sim, int kind, double t_stop, double step, long ncalls, shimmy_error *err);

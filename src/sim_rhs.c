@@ -140,7 +140,8 @@ int sim_eval_at(const sim_data *sd, double t, const double *s, sim_loads *l, dou
     return eval_spot(sd, &spot, s, l, &sl, qdd);
 }
 
-/* Energy rates: work of the aircraft on the gear (-V Fx), friction dissipation (minus the
+/* Energy rates: work of the aircraft on the gear (-V Fx, and a driven attachment's on the
+ * strut), friction dissipation (minus the
  * power of all contact loads in the runway frame, rolling resistance included), damping. */
 void sim_energy_rates(const sim_data *sd, const double *s, const sim_loads *l, double *rate)
 {
@@ -150,6 +151,8 @@ void sim_energy_rates(const sim_data *sd, const double *s, const sim_loads *l, d
     rate[0] = -sd->V * load->Fx;
     rate[1] = -(load->Fx * k->vcx + load->Fy * k->vcy + load->Mz * k->omega + load->My * qd[B]);
     rate[2] = gear_damping_power(&sd->gear, qd);
+    if (sd->landing && sd->lm.driven) /* the airframe pushes the strut down at -v_z */
+        rate[0] += l->v.Fs * (s[SIM_DELTA_DOT] + s[SIM_STROKE_DOT]);
     if (sd->landing)
         landing_dissipation(&sd->lm, &l->v, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
                             s[SIM_STROKE_DOT], &rate[SIM_E_STRUT - SIM_E_AIRCRAFT],
@@ -181,12 +184,8 @@ void sim_to_physical(const sim_data *sd, const double *cv, double *s)
     s[NQ + B] += sd->spin_shift;
 }
 
-int sim_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
+int sim_rates(sim_data *sd, double t, const double *s, double *f)
 {
-    sim_data *sd = user;
-    double s[NSIM_MAX];
-    sim_to_physical(sd, N_VGetArrayPointer(y), s);
-    double *f = N_VGetArrayPointer(ydot);
     sim_loads l;
     for (int i = 0; i < NQ; i++)
         f[i] = s[NQ + i];
@@ -202,6 +201,14 @@ int sim_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
         f[SIM_STROKE_DOT] = l.v.ds_acc;
     }
     return 0;
+}
+
+int sim_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
+{
+    sim_data *sd = user;
+    double s[NSIM_MAX];
+    sim_to_physical(sd, N_VGetArrayPointer(y), s);
+    return sim_rates(sd, t, s, N_VGetArrayPointer(ydot));
 }
 
 /* Derivative of the spot-frame resultants (F1, F2, Mz) in (v1, v2, omega), by forward

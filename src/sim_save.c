@@ -6,6 +6,7 @@
 #include "sim_internal.h"
 
 #define SAVE_MAGIC "SHIMMYS1"
+#define SAVE_VERSION 3 /* 3: the driven attachment, samples and events */
 
 typedef struct {
     char magic[8];
@@ -15,9 +16,16 @@ typedef struct {
     sim_point base, now;
 } save_head;
 
+/* A simulation whose inputs or state changed since its integrator started saves as a base of
+ * its own (it restarts there anyway). */
+static size_t saved_ops(const shimmy_sim *sim)
+{
+    return sim->stale ? 0 : sim->nops;
+}
+
 size_t shimmy_sim_state_size(const shimmy_sim *sim)
 {
-    return sizeof(save_head) + sim->nops * sizeof(sim_op);
+    return sizeof(save_head) + saved_ops(sim) * sizeof(sim_op);
 }
 
 int shimmy_sim_save(const shimmy_sim *sim, void *buf, size_t size, size_t *written,
@@ -36,15 +44,17 @@ int shimmy_sim_save(const shimmy_sim *sim, void *buf, size_t size, size_t *writt
     save_head h;
     memset(&h, 0, sizeof h);
     memcpy(h.magic, SAVE_MAGIC, 8);
-    h.version = 2;
+    h.version = SAVE_VERSION;
     h.fingerprint = sim->model->fingerprint;
-    h.nops = sim->nops;
+    h.nops = saved_ops(sim);
     h.base = sim->base;
     h.now = sim->now;
     h.now.n_friction = sim->sd.n_friction;
     h.now.n_jac = sim->sd.n_jac;
+    if (sim->stale)
+        h.base = h.now;
     memcpy(buf, &h, sizeof h);
-    if (sim->nops)
+    if (h.nops)
         memcpy((char *)buf + sizeof h, sim->ops, sim->nops * sizeof *sim->ops);
     if (written)
         *written = need;
@@ -62,6 +72,8 @@ static int replay(shimmy_sim *sim, const sim_op *ops, size_t nops, shimmy_error 
                                &ncalls, err);
         else if (!rc && ops[i].kind == OP_STEP)
             rc = step_call(sim, ops[i].t_stop, err);
+        else if (!rc && ops[i].kind == OP_SAMPLE)
+            rc = sample_calls(sim, ops[i].step, ops[i].t_stop, &ncalls, err);
         else if (!rc)
             rc = shimmy_error_set(err, SHIMMY_EINVAL, "restore: saved call %zu of kind %d: "
                                   "expected a state saved by shimmy_sim_save", i, ops[i].kind);
@@ -79,7 +91,7 @@ int shimmy_sim_restore(shimmy_sim *sim, const void *buf, size_t size, shimmy_err
                                 "restore: %zu bytes: expected a state saved by shimmy_sim_save",
                                 size);
     memcpy(&h, buf, sizeof h);
-    if (memcmp(h.magic, SAVE_MAGIC, 8) != 0 || h.version != 2 ||
+    if (memcmp(h.magic, SAVE_MAGIC, 8) != 0 || h.version != SAVE_VERSION ||
         h.nops > (size - sizeof h) / sizeof(sim_op) || size != sizeof h + h.nops * sizeof(sim_op))
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "restore: not a state saved by shimmy_sim_save of this version "

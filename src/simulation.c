@@ -140,6 +140,7 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     const shimmy_config *cfg = &sim->model->cfg;
     integrator_free(sim);
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
+    sim->sd.lm.driven = sim->now.driven;
     sim->sd.spin_shift = sim->now.V / cfg->gear.R;
     sim->sd.root_spinup = !sim->now.spun_up;
     const int n = sim->sd.n;
@@ -180,7 +181,18 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     sim->base = sim->now;
     sim->nops = 0;
     sim->failed = 0;
+    sim->stale = 0;
+    sim->bound = INFINITY;
     return SHIMMY_OK;
+}
+
+int integrator_ready(shimmy_sim *sim, int need_at_now, shimmy_error *err)
+{
+    double tn = sim->now.t;
+    if (!sim->stale && need_at_now && sim->mem && CVodeGetCurrentTime(sim->mem, &tn) == 0 &&
+        tn != sim->now.t)
+        sim->stale = 1; /* past the last sample: go on from the sample */
+    return sim->stale ? integrator_start(sim, err) : SHIMMY_OK;
 }
 
 /* The physical state of CVODE's vector into the simulation's view. */
@@ -204,8 +216,12 @@ static int on_roots(shimmy_sim *sim, double t)
             if (sim->now.liftoffs++ == 0)
                 sim->now.t_liftoff = t;
         }
-        if (info[n + 1] > 0)
+        if (info[n] != 0)
+            sim->now.in_contact = info[n] > 0;
+        if (info[n + 1] > 0) {
             sim->now.bottomings++;
+            sim->now.past_stop = 1;
+        }
     }
     if (spun) {
         sim->now.spun_up = 1;
@@ -272,7 +288,14 @@ static int reset_to(shimmy_sim *sim, double t, const double *state, shimmy_error
     sim->now.N_input = NAN;
     sim->now.t_spinup = NAN;
     sim->now.t_liftoff = NAN;
+    sim->now.attach_z = sim->now.attach_vz = sim->now.t_attach = NAN;
+    sim->sd.lm.driven = 0;
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
+    if (sim->sd.landing) {
+        const double *s = sim->now.s;
+        sim->now.in_contact = s[SIM_DELTA] > 0 || (s[SIM_DELTA] == 0 && s[SIM_DELTA_DOT] > 0);
+        sim->now.past_stop = s[SIM_STROKE] > sim->sd.lm.smax;
+    }
     sim->now.spun_up = sim_slip(&sim->sd, sim->now.s) <= sim->sd.delta_root;
     if (sim->now.spun_up)
         sim->now.t_spinup = t;
@@ -385,7 +408,10 @@ int shimmy_sim_advance(shimmy_sim *sim, double t_stop, const shimmy_sampling *sa
     if (t_stop == sim->now.t)
         return SHIMMY_OK;
     long ncalls = 0;
-    int rc = advance_calls(sim, t_stop, step, sampling, -1, &ncalls, err);
+    int rc = integrator_ready(sim, 1, err);
+    if (rc)
+        return rc;
+    rc = advance_calls(sim, t_stop, step, sampling, -1, &ncalls, err);
     if (rc == SHIMMY_EINTERRUPTED) {
         /* CVODE may be past the sample it stopped at: go on from the sample, afresh */
         shimmy_error ignore;
@@ -424,12 +450,67 @@ int shimmy_sim_step(shimmy_sim *sim, double t_limit, shimmy_error *err)
                                 t_limit, sim->now.t);
     if (t_limit == sim->now.t)
         return SHIMMY_OK;
-    int rc = step_call(sim, t_limit, err);
+    int rc = integrator_ready(sim, 1, err);
+    if (!rc)
+        rc = step_call(sim, t_limit, err);
     if (rc) {
         sim->failed = 1;
         return rc;
     }
     return log_op(sim, OP_STEP, t_limit, 0.0, 1, err);
+}
+
+/* Without a stop time CVODE steps past t freely; a bound it was given stays until a restart
+ * (SUNDIALS 6.4 cannot clear one). */
+int sample_calls(shimmy_sim *sim, double t, double bound, long *ncalls, shimmy_error *err)
+{
+    *ncalls = 0;
+    if (isfinite(bound)) {
+        int flag = CVodeSetStopTime(sim->mem, bound);
+        if (flag)
+            return solver_failure(sim, flag, err);
+        sim->bound = bound;
+    }
+    for (;;) {
+        double tr = sim->now.t;
+        int flag = CVode(sim->mem, t, sim->y, &tr, CV_NORMAL);
+        (*ncalls)++;
+        take_state(sim, tr);
+        if (flag < 0)
+            return solver_failure(sim, flag, err);
+        if (flag == CV_ROOT_RETURN) {
+            if ((flag = on_roots(sim, tr)) != 0)
+                return solver_failure(sim, flag, err);
+            continue;
+        }
+        return SHIMMY_OK;
+    }
+}
+
+int shimmy_sim_sample_at(shimmy_sim *sim, double t, double t_bound, shimmy_error *err)
+{
+    if (sim->failed)
+        return refuse_failed(sim, err);
+    if (!(t >= sim->now.t) || !isfinite(t) || !(t_bound >= t))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "sample: t = %g, bound %g: expected a finite time >= %.17g "
+                                "(now) and a bound >= it",
+                                t, t_bound, sim->now.t);
+    if (t == sim->now.t)
+        return SHIMMY_OK;
+    /* a bound already given cannot be lifted or moved back: start afresh for that */
+    if (!sim->stale && sim->bound != t_bound && !(isinf(t_bound) && isinf(sim->bound)) &&
+        (isinf(t_bound) || t_bound < sim->bound))
+        sim->stale = 1;
+    int rc = integrator_ready(sim, 0, err);
+    long ncalls = 0;
+    if (!rc)
+        rc = sample_calls(sim, t, t_bound, &ncalls, err);
+    if (rc) {
+        sim->failed = 1;
+        return rc;
+    }
+    return log_op(sim, OP_SAMPLE, t_bound, t, ncalls, err);
 }
 
 double shimmy_sim_time(const shimmy_sim *sim)
@@ -465,94 +546,6 @@ double sim_initial_energy(const shimmy_sim *sim)
     return sim->now.e0;
 }
 
-/* ============================================================================ outputs */
-
-int shimmy_sim_outputs(shimmy_sim *sim, double *row, shimmy_error *err)
-{
-    const double *s = sim->now.s;
-    const sim_data *sd = &sim->sd;
-    const gear_model *g = &sd->gear;
-    sim_loads l;
-    double qdd[NQ];
-    sim->now.n_out++;
-    if (sim_eval_at(sd, sim->now.t, s, &l, qdd) != 0)
-        return shimmy_error_set(err, SHIMMY_ESOLVER,
-                                "the mass matrix lost positive definiteness at t = %.9g s "
-                                "(gamma = %.6g rad): the motion left the linear model",
-                                sim->now.t, s[G]);
-    row[SHIMMY_COL_T] = sim->now.t;
-    row[SHIMMY_COL_X] = s[X];
-    row[SHIMMY_COL_Y] = s[Y];
-    row[SHIMMY_COL_GAMMA] = s[G];
-    row[SHIMMY_COL_BETA_DOT] = s[NQ + B];
-    row[SHIMMY_COL_W] = l.k.vcx;
-    row[SHIMMY_COL_NX] = (qdd[X] - g->tc * qdd[G]) / G_STD;
-    row[SHIMMY_COL_NY] = qdd[Y] / G_STD;
-    row[SHIMMY_COL_FX] = l.load.Fx;
-    row[SHIMMY_COL_FY] = l.load.Fy;
-    row[SHIMMY_COL_MZ] = l.load.Mz;
-    row[SHIMMY_COL_N] = l.load.N;
-    row[SHIMMY_COL_MY] = l.load.My;
-    row[SHIMMY_COL_XDOT] = s[NQ + X];
-    row[SHIMMY_COL_YDOT] = s[NQ + Y];
-    row[SHIMMY_COL_GAMMA_DOT] = s[NQ + G];
-    row[SHIMMY_COL_KINETIC] = gear_kinetic(g, s, s + NQ);
-    row[SHIMMY_COL_POTENTIAL] = gear_potential(g, s);
-    row[SHIMMY_COL_WORK_AIRCRAFT] = s[SIM_E_AIRCRAFT];
-    row[SHIMMY_COL_FRICTION_DISSIPATION] = s[SIM_E_FRICTION];
-    row[SHIMMY_COL_DAMPING_DISSIPATION] = s[SIM_E_DAMPING];
-    row[SHIMMY_COL_ENERGY_RESIDUAL] = sim_energy_residual(sd, s, sim->now.e0);
-    /* what the gear's springs and dampers carry: positive forward, left, and as gamma */
-    row[SHIMMY_COL_AXLE_DRAG] = g->cx * s[X] + g->kdx * s[NQ + X];
-    row[SHIMMY_COL_AXLE_SIDE] = g->cy * s[Y] + g->kdy * s[NQ + Y];
-    row[SHIMMY_COL_AXLE_TORQUE] = g->cg * s[G] + g->kdg * s[NQ + G];
-    if (!sd->landing)
-        return SHIMMY_OK;
-    const landing_model *m = &sd->lm;
-    row[SHIMMY_COL_DELTA] = s[SIM_DELTA];
-    row[SHIMMY_COL_DELTA_DOT] = s[SIM_DELTA_DOT];
-    row[SHIMMY_COL_STROKE] = s[SIM_STROKE];
-    row[SHIMMY_COL_STROKE_DOT] = s[SIM_STROKE_DOT];
-    row[SHIMMY_COL_STRUT_FORCE] = l.v.Fs;
-    row[SHIMMY_COL_AIR_FORCE] = l.v.Fair;
-    row[SHIMMY_COL_OIL_FORCE] = l.v.Foil;
-    row[SHIMMY_COL_STOP_FORCE] = l.v.Fstop;
-    row[SHIMMY_COL_BEARING_FORCE] = l.v.Fbear;
-    row[SHIMMY_COL_NZ] = (l.v.Fs + m->lift) / (m->ms * G_STD);
-    row[SHIMMY_COL_ROLLING_RADIUS] = l.R;
-    row[SHIMMY_COL_STRUT_DISSIPATION] = s[SIM_E_STRUT];
-    row[SHIMMY_COL_TYRE_DISSIPATION] = s[SIM_E_TYRE];
-    return SHIMMY_OK;
-}
-
-int shimmy_column_index(const char *name)
-{
-    for (int c = 0; c < SHIMMY_NCOL; c++)
-        if (strcmp(shimmy_column_name(c), name) == 0)
-            return c;
-    return -1;
-}
-
-int shimmy_sim_output(shimmy_sim *sim, const char *name, double *value, shimmy_error *err)
-{
-    int c = shimmy_column_index(name);
-    if (c < 0)
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "output '%s': no such column: expected a name of "
-                                "timeseries.csv's header (docs/outputs.md)",
-                                name);
-    if (c >= shimmy_sim_column_count(sim))
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "output '%s': a column of the landing model: expected a model "
-                                "with [contact] load = landing",
-                                name);
-    double row[SHIMMY_NCOL];
-    int rc = shimmy_sim_outputs(sim, row, err);
-    if (!rc)
-        *value = row[c];
-    return rc;
-}
-
 void shimmy_sim_get_counters(const shimmy_sim *sim, shimmy_sim_counters *out)
 {
     long c[3];
@@ -562,54 +555,3 @@ void shimmy_sim_get_counters(const shimmy_sim *sim, shimmy_sim_counters *out)
     out->jacobian_evaluations = (long)sim->now.done[2] + c[2];
     out->friction_evaluations = sim->sd.n_friction + (long)sim->now.n_out;
 }
-
-/* ============================================================================ inputs */
-
-int shimmy_sim_set_input(shimmy_sim *sim, shimmy_input input, double value, shimmy_error *err)
-{
-    if (sim->failed)
-        return refuse_failed(sim, err);
-    double V = sim->now.V, N = sim->now.N_input;
-    if (input == SHIMMY_INPUT_SPEED) {
-        if (!(value > 0) || !isfinite(value))
-            return shimmy_error_set(err, SHIMMY_EINVAL,
-                                    "input speed = %g: expected a finite speed > 0 m/s", value);
-        V = value;
-    } else if (input == SHIMMY_INPUT_NORMAL_LOAD) {
-        if (sim->sd.landing)
-            return shimmy_error_set(err, SHIMMY_EINVAL,
-                                    "input normal_load: the landing model's tyre makes N: "
-                                    "expected a model with a given load");
-        if (!isnan(value) && (!(value >= 0) || !isfinite(value)))
-            return shimmy_error_set(err, SHIMMY_EINVAL,
-                                    "input normal_load = %g: expected a finite load >= 0 N, or "
-                                    "NaN for the configured load law",
-                                    value);
-        N = value;
-    } else {
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "input %d: expected SHIMMY_INPUT_SPEED or SHIMMY_INPUT_NORMAL_LOAD",
-                                (int)input);
-    }
-    if (V == sim->now.V && (N == sim->now.N_input || (isnan(N) && isnan(sim->now.N_input))))
-        return SHIMMY_OK; /* unchanged: no restart */
-    sim->now.V = V;
-    sim->now.N_input = N;
-    return integrator_start(sim, err);
-}
-
-double shimmy_sim_input(const shimmy_sim *sim, shimmy_input input)
-{
-    if (input == SHIMMY_INPUT_SPEED)
-        return sim->now.V;
-    if (!isnan(sim->now.N_input))
-        return sim->now.N_input;
-    if (sim->sd.landing) {
-        sim_loads l;
-        double qdd[NQ];
-        sim_eval_at(&sim->sd, sim->now.t, sim->now.s, &l, qdd);
-        return l.load.N;
-    }
-    return spot_load_at(&sim->model->cfg.contact, sim->now.t);
-}
-
