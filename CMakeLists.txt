@@ -46,7 +46,7 @@ if(NOT shimmy_dependency_error STREQUAL "")
 endif()
 message(STATUS "SUNDIALS ${shimmy_sundials_version} (${SHIMMY_SUNDIALS_INCLUDE_DIR})")
 # LAPACKE is opened at its first use (src/lapack.c): its header at build time, no link.
-set(SHIMMY_DEPS PkgConfig::INIH PkgConfig::CJSON OpenMP::OpenMP_C
+set(SHIMMY_DEPS PkgConfig::INIH PkgConfig::CJSON PkgConfig::MINIZIP OpenMP::OpenMP_C
     shimmy_deps::sundials shimmy_deps::m ${CMAKE_DL_LIBS})
 if(SHIMMY_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
@@ -74,6 +74,12 @@ target_include_directories(shimmy_objects PRIVATE
 if(SHIMMY_MPI)
   target_compile_definitions(shimmy_objects PRIVATE SHIMMY_HAVE_MPI=1)
 endif()
+# Where shimmy_fmu_binary() finds the FMI 2.0 binary: this build's, or the installed one.
+set(SHIMMY_FMU_DEFINITIONS
+    SHIMMY_BUILD_DIR="${CMAKE_BINARY_DIR}/"
+    SHIMMY_FMU_BINARY_BUILD="${CMAKE_BINARY_DIR}/shimmy_fmi2.so"
+    SHIMMY_FMU_BINARY_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/shimmy/fmi2/shimmy_fmi2.so")
+target_compile_definitions(shimmy_objects PRIVATE ${SHIMMY_FMU_DEFINITIONS})
 
 # The static library: what the CLI, tests and benchmarks link (tests call internal functions).
 # In-tree it is `shimmy`; installed, shimmy::shimmy_static.
@@ -100,11 +106,49 @@ set_property(TARGET shimmy_shared APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DI
 add_library(shimmy::shimmy ALIAS shimmy_shared)
 add_library(shimmy::shimmy_static ALIAS shimmy)
 
+# The FMI 2.0 binary of every FMU (docs/fmu.md): the library's code compiled once more, without
+# OpenMP (an FMU runs in its importer's threads), into an archive so that the binary takes only
+# what the FMI functions (src/fmu/) reach; SUNDIALS and inih from their static archives. The
+# binary needs nothing but the C library and libm; it exports the fmi2 functions alone.
+set(SHIMMY_FMU_CORE_SOURCES ${SHIMMY_SOURCES})
+list(FILTER SHIMMY_FMU_CORE_SOURCES EXCLUDE REGEX "/sweep_[a-z]+\\.c$") # OpenMP's runtime
+add_library(shimmy_fmu_core STATIC ${SHIMMY_FMU_CORE_SOURCES} ${CMAKE_BINARY_DIR}/rg1_text.c)
+set_target_properties(shimmy_fmu_core PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      C_VISIBILITY_PRESET hidden)
+target_compile_options(shimmy_fmu_core PRIVATE -Wno-unknown-pragmas)
+target_compile_definitions(shimmy_fmu_core PRIVATE ${SHIMMY_FMU_DEFINITIONS})
+target_include_directories(shimmy_fmu_core PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+foreach(dep PkgConfig::INIH PkgConfig::CJSON PkgConfig::MINIZIP PkgConfig::LAPACKE shimmy_deps::sundials)
+  target_include_directories(shimmy_fmu_core PRIVATE
+                             $<TARGET_PROPERTY:${dep},INTERFACE_INCLUDE_DIRECTORIES>)
+endforeach()
+set(SHIMMY_FMU_STATIC "")
+foreach(lib sundials_cvode sundials_nvecserial sundials_sunlinsoldense sundials_sunmatrixdense
+            sundials_generic inih)
+  find_library(SHIMMY_STATIC_${lib} NAMES lib${lib}.a)
+  if(NOT SHIMMY_STATIC_${lib})
+    message(FATAL_ERROR "lib${lib}.a not found: the FMU binary links it statically "
+                        "(Debian: libsundials-dev, libinih-dev)")
+  endif()
+  list(APPEND SHIMMY_FMU_STATIC ${SHIMMY_STATIC_${lib}})
+endforeach()
+file(GLOB SHIMMY_FMU_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/fmu/*.c)
+add_library(shimmy_fmi2 MODULE ${SHIMMY_FMU_SOURCES})
+set_target_properties(shimmy_fmi2 PROPERTIES PREFIX "" OUTPUT_NAME shimmy_fmi2
+                      C_VISIBILITY_PRESET hidden)
+target_include_directories(shimmy_fmi2 PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src
+                           $<TARGET_PROPERTY:PkgConfig::INIH,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(shimmy_fmi2 PRIVATE shimmy_fmu_core ${SHIMMY_FMU_STATIC} m)
+target_link_options(shimmy_fmi2 PRIVATE LINKER:--no-undefined LINKER:--exclude-libs,ALL
+                    LINKER:--version-script=${CMAKE_SOURCE_DIR}/cmake/fmi2.map)
+set_property(TARGET shimmy_fmi2 APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/cmake/fmi2.map)
+
 file(GLOB SHIMMY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(shimmy_cli ${SHIMMY_CLI_SOURCES})
 set_target_properties(shimmy_cli PROPERTIES OUTPUT_NAME shimmy)
 target_include_directories(shimmy_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(shimmy_cli PRIVATE shimmy)
+add_dependencies(shimmy_cli shimmy_fmi2) # `shimmy fmu` packs it
 
 enable_testing()
 file(GLOB SHIMMY_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
@@ -118,6 +162,7 @@ foreach(src ${SHIMMY_TESTS})
     ENVIRONMENT "SHIMMY_BIN=$<TARGET_FILE:shimmy_cli>;SHIMMY_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_NUM_THREADS=2"
     TIMEOUT 900)
 endforeach()
+include(${CMAKE_SOURCE_DIR}/tests/fmu.cmake)
 # Shell-level tests of the CLI (exit codes, messages, files), one script each.
 file(GLOB SHIMMY_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
 list(FILTER SHIMMY_CLI_TESTS EXCLUDE REGEX "/cli_(install|symbols)\\.sh$")
@@ -163,6 +208,7 @@ install(TARGETS shimmy_shared shimmy EXPORT shimmyTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${CMAKE_SOURCE_DIR}/include/shimmy.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS shimmy_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS shimmy_fmi2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/shimmy/fmi2)
 install(FILES ${CMAKE_SOURCE_DIR}/docs/shimmy.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 file(GLOB SHIMMY_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.ini)
 install(FILES ${SHIMMY_EXAMPLES} DESTINATION ${CMAKE_INSTALL_DATADIR}/shimmy/examples)

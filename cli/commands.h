@@ -8,5 +8,6 @@ int cmd_simulate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_stability(int argc, char **argv);
 int cmd_assess(int argc, char **argv);
+int cmd_fmu(int argc, char **argv);
 
 #endif

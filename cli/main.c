@@ -19,6 +19,8 @@ static void usage(FILE *f)
           "  stability [CONFIG] [--speed A:B:N] [--map S.K=SPEC] [--out DIR]\n"
           "                      classical shimmy stability (non-holonomic tyre)\n"
           "  assess [CONFIG]     classical verdict and friction touchdown side by side\n"
+          "  fmu CONFIG [--out FILE] [--airframe inputs|internal]\n"
+          "                      the gear as an FMI 2.0 FMU (Model Exchange, Co-Simulation)\n"
           "  keys                every configuration key and what it expects (Markdown)\n"
           "\n"
           "'shimmy COMMAND --help' for a command's options; '--opt value' and '--opt=value'\n"
@@ -55,6 +57,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
     if (!strcmp(cmd, "stability")) return cmd_stability(argc - 1, argv + 1);
     if (!strcmp(cmd, "assess")) return cmd_assess(argc - 1, argv + 1);
+    if (!strcmp(cmd, "fmu")) return cmd_fmu(argc - 1, argv + 1);
     fprintf(stderr, "shimmy: unknown command '%s'\n", cmd);
     usage(stderr);
     return 2;

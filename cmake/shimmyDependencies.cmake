@@ -1,6 +1,6 @@
 # What libshimmy is built with and what libshimmy.a needs at link time, found the same way by
 # the build (CMakeLists.txt) and by an installed shimmyConfig.cmake. Defines the imported targets
-# PkgConfig::INIH, PkgConfig::CJSON, OpenMP::OpenMP_C, shimmy_deps::sundials and
+# PkgConfig::INIH, PkgConfig::CJSON, PkgConfig::MINIZIP, OpenMP::OpenMP_C, shimmy_deps::sundials and
 # shimmy_deps::m, and for the build alone (SHIMMY_BUILDING: the header of LAPACKE, which the
 # library opens at run time, src/lapack.c) PkgConfig::LAPACKE. Never fails by itself: on a missing piece it sets
 # shimmy_dependency_error to a message for the includer to report.
@@ -10,7 +10,8 @@ find_package(PkgConfig QUIET)
 if(NOT PKG_CONFIG_FOUND)
   string(APPEND shimmy_dependency_error "pkg-config not found (Debian: pkg-config). ")
 else()
-  set(_shimmy_pcs "INIH|inih|libinih-dev" "CJSON|libcjson|libcjson-dev")
+  set(_shimmy_pcs "INIH|inih|libinih-dev" "CJSON|libcjson|libcjson-dev"
+                  "MINIZIP|minizip|libminizip-dev")
   if(SHIMMY_BUILDING)
     list(APPEND _shimmy_pcs "LAPACKE|lapacke|liblapacke-dev")
   endif()

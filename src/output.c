@@ -12,25 +12,6 @@
 #include "shimmy.h"
 #include "summary_fields.h"
 
-static const char *const column_names[SHIMMY_NCOL] = {
-    "t",         "x",          "y",         "gamma",     "beta_dot",
-    "w",         "n_x",        "n_y",       "F_x",       "F_y",
-    "M_z",       "N",          "M_y",       "x_dot",     "y_dot",
-    "gamma_dot", "kinetic",    "potential", "work_aircraft",
-    "friction_dissipation",    "damping_dissipation",    "energy_residual",
-    "axle_drag", "axle_side",  "axle_torque",
-    /* the landing model's */
-    "delta",     "delta_dot",  "stroke",    "stroke_dot", "strut_force",
-    "air_force", "oil_force",  "stop_force", "bearing_force", "n_z",
-    "rolling_radius", "strut_dissipation", "tyre_dissipation"};
-
-const char *shimmy_column_name(int column)
-{
-    if (column < 0 || column >= SHIMMY_NCOL)
-        return NULL;
-    return column_names[column];
-}
-
 void shimmy_timeseries_free(shimmy_timeseries *ts)
 {
     if (!ts)
@@ -48,7 +29,7 @@ int shimmy_write_timeseries_csv(const char *path, const shimmy_timeseries *ts, s
         return err ? err->status : SHIMMY_EIO;
     const int ncol = ts->columns == SHIMMY_NCOL ? SHIMMY_NCOL : SHIMMY_NCOL_GEAR;
     for (int c = 0; c < ncol; c++)
-        fprintf(f, "%s%s", c ? "," : "", column_names[c]);
+        fprintf(f, "%s%s", c ? "," : "", shimmy_column_name(c));
     fputc('\n', f);
     /* rows are formatted into a block and written by the block: printf's exact conversion
      * and stdio's per-call locking were most of a touchdown's run time */

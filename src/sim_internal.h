@@ -117,6 +117,10 @@ int sim_rates(sim_data *sd, double t, const double *s, double *f);
  * t_attach, velocity vz held) and the tyre's deflection in s. */
 void sim_attach_stroke(const shimmy_sim *sim, double t, double *s);
 
+/* Name of entry i of an outside integrator's state (shimmy_sim_ode_name) of a model with or
+ * without the landing model, the attachment driven or not; NULL out of range. */
+const char *sim_ode_name(int landing, int driven, int i);
+
 /* CVODE's state to the physical one (betad = u + spin_shift). */
 void sim_to_physical(const sim_data *sd, const double *cv, double *s);
 

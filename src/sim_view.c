@@ -104,15 +104,26 @@ static const char *const ode_names[NSIM_MAX] = {
     "friction_dissipation", "damping_dissipation", "delta", "stroke", "delta_dot", "stroke_dot",
     "strut_dissipation", "tyre_dissipation"};
 
-/* The simulation's state entries the outside integrator holds: all but the stroke and its rate
- * while the attachment is driven (they follow from its height). */
-static int ode_map(const shimmy_sim *sim, int idx[NSIM_MAX])
+/* The state entries an outside integrator holds: all but the stroke and its rate while the
+ * attachment is driven (they follow from its height). */
+static int ode_entries(int landing, int driven, int idx[NSIM_MAX])
 {
     int n = 0;
-    for (int i = 0; i < sim->sd.n; i++)
-        if (!(sim->now.driven && (i == SIM_STROKE || i == SIM_STROKE_DOT)))
+    for (int i = 0; i < (landing ? NSIM_MAX : NSIM_STATE); i++)
+        if (!(driven && (i == SIM_STROKE || i == SIM_STROKE_DOT)))
             idx[n++] = i;
     return n;
+}
+
+static int ode_map(const shimmy_sim *sim, int idx[NSIM_MAX])
+{
+    return ode_entries(sim->sd.landing, sim->now.driven, idx);
+}
+
+const char *sim_ode_name(int landing, int driven, int i)
+{
+    int idx[NSIM_MAX], n = ode_entries(landing, driven, idx);
+    return i >= 0 && i < n ? ode_names[idx[i]] : NULL;
 }
 
 int shimmy_sim_ode_count(const shimmy_sim *sim)
@@ -123,8 +134,7 @@ int shimmy_sim_ode_count(const shimmy_sim *sim)
 
 const char *shimmy_sim_ode_name(const shimmy_sim *sim, int i)
 {
-    int idx[NSIM_MAX], n = ode_map(sim, idx);
-    return i >= 0 && i < n ? ode_names[idx[i]] : NULL;
+    return sim_ode_name(sim->sd.landing, sim->now.driven, i);
 }
 
 void shimmy_sim_ode_state(const shimmy_sim *sim, double *x)

@@ -1,0 +1,291 @@
+/* The FMU of a configuration (docs/fmu.md): modelDescription.xml, the FMI 2.0 binary built
+ * with the library (src/fmu/), the effective configuration and the FMU's settings as
+ * resources, a documentation page; zipped (minizip) under a temporary name, synced, renamed. */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <zip.h>
+
+#include "fmu_internal.h"
+
+#ifndef SHIMMY_FMU_BINARY_BUILD
+#define SHIMMY_FMU_BINARY_BUILD ""
+#endif
+#ifndef SHIMMY_FMU_BINARY_INSTALL
+#define SHIMMY_FMU_BINARY_INSTALL ""
+#endif
+#ifndef SHIMMY_BUILD_DIR
+#define SHIMMY_BUILD_DIR ""
+#endif
+
+const char *shimmy_fmu_binary(void)
+{
+    const char *env = getenv("SHIMMY_FMU_BINARY");
+    if (env && *env)
+        return env;
+    /* a program of the build tree packs that tree's binary; any other the installed one */
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    exe[n > 0 ? n : 0] = 0;
+    int in_build = *SHIMMY_BUILD_DIR && strncmp(exe, SHIMMY_BUILD_DIR, strlen(SHIMMY_BUILD_DIR)) == 0;
+    const char *first = in_build ? SHIMMY_FMU_BINARY_BUILD : SHIMMY_FMU_BINARY_INSTALL;
+    const char *second = in_build ? SHIMMY_FMU_BINARY_INSTALL : SHIMMY_FMU_BINARY_BUILD;
+    if (*first && access(first, R_OK) == 0)
+        return first;
+    if (*second && access(second, R_OK) == 0)
+        return second;
+    return NULL;
+}
+
+static int valid_identifier(const char *s)
+{
+    size_t n = strlen(s);
+    if (n == 0 || n > 64 || !(s[0] == '_' || (s[0] >= 'A' && s[0] <= 'Z') || (s[0] >= 'a' && s[0] <= 'z')))
+        return 0;
+    for (size_t i = 1; i < n; i++)
+        if (!(s[i] == '_' || (s[i] >= 'A' && s[i] <= 'Z') || (s[i] >= 'a' && s[i] <= 'z') ||
+              (s[i] >= '0' && s[i] <= '9')))
+            return 0;
+    return 1;
+}
+
+static int options_check(const shimmy_fmu_options *opt, const char **id, shimmy_error *err)
+{
+    *id = opt && opt->identifier ? opt->identifier : "shimmy_gear";
+    if (!valid_identifier(*id))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "fmu: model identifier '%s': expected a C identifier of at most "
+                                "64 characters (letters, digits, _; not starting with a digit)",
+                                *id);
+    return SHIMMY_OK;
+}
+
+static int config_text(const shimmy_config *cfg, char **text, size_t *len, shimmy_config *out,
+                       shimmy_error *err);
+
+int shimmy_fmu_write_description(FILE *out, const shimmy_config *cfg,
+                                 const shimmy_fmu_options *opt, shimmy_error *err)
+{
+    const char *id;
+    fmu_layout l;
+    char *ini = NULL;
+    size_t nini = 0;
+    shimmy_config fcfg;
+    int rc = options_check(opt, &id, err);
+    if (!rc)
+        rc = config_text(cfg, &ini, &nini, &fcfg, err);
+    free(ini);
+    if (!rc)
+        rc = fmu_layout_make(&fcfg, opt ? opt->airframe_inputs : 1, &l, err);
+    if (rc)
+        return rc;
+    rc = fmu_write_description(out, &fcfg, &l, id, opt && opt->model_name ? opt->model_name : id);
+    fmu_layout_free(&l);
+    return rc ? shimmy_error_set(err, rc, "fmu: modelDescription.xml: write failed") : SHIMMY_OK;
+}
+
+/* The FMU's configuration (*out, what its resources read back to) and its text. */
+static int config_text(const shimmy_config *cfg, char **text, size_t *len, shimmy_config *out,
+                       shimmy_error *err)
+{
+    unsigned char *used = malloc((size_t)shimmy_param_count());
+    *text = NULL;
+    if (!used)
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "fmu: out of memory");
+    int rc = fmu_config_text(cfg, text, len, used, out, err);
+    free(used);
+    return rc;
+}
+
+static int slurp(const char *path, char **data, size_t *size, shimmy_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return shimmy_error_set(err, SHIMMY_EIO, "fmu: cannot read the FMU binary %s: %s", path,
+                                strerror(errno));
+    FILE *m = open_memstream(data, size);
+    char buf[65536];
+    size_t n;
+    while (m && (n = fread(buf, 1, sizeof buf, f)) > 0)
+        fwrite(buf, 1, n, m);
+    int bad = ferror(f);
+    fclose(f);
+    if (!m || fclose(m) != 0 || bad) {
+        if (m)
+            free(*data);
+        return shimmy_error_set(err, SHIMMY_EIO, "fmu: cannot read the FMU binary %s", path);
+    }
+    return SHIMMY_OK;
+}
+
+static void html_table(FILE *f, const fmu_layout *l, const char *causality)
+{
+    fputs("<table><tr><th>name</th><th>unit</th><th>meaning</th></tr>\n", f);
+    for (int i = 0; i < l->n; i++) {
+        const fmu_var *v = &l->var[i];
+        if (strcmp(v->causality, causality) != 0)
+            continue;
+        fprintf(f, "<tr><td><code>%s</code></td><td>%s</td><td>", v->name, v->unit ? v->unit : "");
+        for (const char *c = v->description ? v->description : ""; *c; c++)
+            fputs(*c == '<' ? "&lt;" : *c == '>' ? "&gt;" : *c == '&' ? "&amp;" : (char[2]){*c, 0}, f);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
+}
+
+static int documentation(const fmu_layout *l, const char *id, char **text, size_t *len)
+{
+    FILE *f = open_memstream(text, len);
+    if (!f)
+        return 1;
+    fprintf(f, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%s</title></head>"
+               "<body>\n<h1>%s: a landing gear at touchdown (shimmy %s)</h1>\n", id, id,
+            SHIMMY_VERSION_STRING);
+    fputs("<p>The gear of shimmy's model (docs/model.md): the wheel's spin-up and the gear's "
+          "vibrations under multi-component (slip and spin) dry friction of an elliptic contact "
+          "spot. FMI 2.0 Model Exchange and Co-Simulation (CVODE inside). Forces and torques "
+          "on the airframe are those of the outputs <code>attachment.*</code>, aircraft frame "
+          "x forward, y left, z up. The configuration is <code>resources/config.ini</code>; "
+          "every key of it is a parameter.</p>\n", f);
+    if (l->airframe_inputs)
+        fputs("<p>The airframe closes the loop: give the attachment's height and vertical "
+              "velocity (<code>attachment_z</code>, <code>attachment_vz</code>) and apply "
+              "<code>attachment.vertical</code> to the airframe.</p>\n", f);
+    fputs("<h2>Inputs</h2>\n", f);
+    html_table(f, l, "input");
+    fputs("<h2>Outputs</h2>\n", f);
+    html_table(f, l, "output");
+    fputs("</body></html>\n", f);
+    return fclose(f) != 0;
+}
+
+typedef struct {
+    const char *name;
+    const char *data;
+    size_t size;
+    unsigned mode;
+} zip_entry;
+
+static int zip_write(const char *path, const zip_entry *e, int n, shimmy_error *err)
+{
+    zipFile zf = zipOpen64(path, APPEND_STATUS_CREATE);
+    if (!zf)
+        return shimmy_error_set(err, SHIMMY_EIO, "fmu: cannot create %s: %s", path,
+                                strerror(errno));
+    int bad = 0;
+    for (int i = 0; i < n && !bad; i++) {
+        zip_fileinfo zi;
+        memset(&zi, 0, sizeof zi);
+        zi.tmz_date.tm_year = 2026; /* a fixed date: the same FMU from the same input */
+        zi.tmz_date.tm_mday = 1;
+        zi.external_fa = (unsigned long)e[i].mode << 16;
+        /* made by Unix (3), so that the binary's mode is kept */
+        bad = zipOpenNewFileInZip4_64(zf, e[i].name, &zi, NULL, 0, NULL, 0, NULL, Z_DEFLATED,
+                                      Z_DEFAULT_COMPRESSION, 0, -MAX_WBITS, DEF_MEM_LEVEL,
+                                      Z_DEFAULT_STRATEGY, NULL, 0, (3 << 8) | 20, 0, 0) != ZIP_OK;
+        if (!bad && e[i].size)
+            bad = zipWriteInFileInZip(zf, e[i].data, (unsigned)e[i].size) != ZIP_OK;
+        if (!bad)
+            bad = zipCloseFileInZip(zf) != ZIP_OK;
+    }
+    if (zipClose(zf, NULL) != ZIP_OK)
+        bad = 1;
+    int fd = bad ? -1 : open(path, O_RDONLY);
+    if (fd >= 0) {
+        bad = fsync(fd) != 0;
+        close(fd);
+    }
+    if (bad || fd < 0)
+        return shimmy_error_set(err, SHIMMY_EIO, "fmu: write of %s failed: %s", path,
+                                errno ? strerror(errno) : "zip error");
+    return SHIMMY_OK;
+}
+
+/* The directory of a path, synced after the rename so that the name is durable. */
+static void sync_dir(const char *path)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *(slash == dir ? slash + 1 : slash) = 0;
+    int fd = open(slash ? dir : ".", O_RDONLY);
+    if (fd >= 0) {
+        fsync(fd);
+        close(fd);
+    }
+}
+
+static int pack(const char *path, const zip_entry *e, int n, shimmy_error *err)
+{
+    char tmp[4200];
+    if (snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid()) >= (int)sizeof tmp)
+        return shimmy_error_set(err, SHIMMY_EINVAL, "fmu: output path too long: %s", path);
+    int rc = zip_write(tmp, e, n, err);
+    if (!rc && rename(tmp, path) != 0)
+        rc = shimmy_error_set(err, SHIMMY_EIO, "fmu: cannot rename %s to %s: %s", tmp, path,
+                              strerror(errno));
+    if (rc)
+        remove(tmp);
+    else
+        sync_dir(path);
+    return rc;
+}
+
+int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *opt, const char *path,
+                      shimmy_error *err)
+{
+    const char *id, *binary = opt && opt->binary ? opt->binary : shimmy_fmu_binary();
+    int airframe = opt ? opt->airframe_inputs : 1;
+    int rc = options_check(opt, &id, err);
+    if (rc)
+        return rc;
+    if (!binary)
+        return shimmy_error_set(err, SHIMMY_EIO,
+                                "fmu: no FMU binary (shimmy_fmi2.so) found: expected it "
+                                "installed with shimmy, or its path in SHIMMY_FMU_BINARY");
+    fmu_layout l;
+    char *xml = NULL, *ini = NULL, *so = NULL, *doc = NULL, binpath[128];
+    size_t nxml = 0, nini = 0, nso = 0, ndoc = 0;
+    shimmy_config fcfg; /* what the resources read back to: the FMU's configuration */
+    if ((rc = config_text(cfg, &ini, &nini, &fcfg, err)) != SHIMMY_OK)
+        return rc;
+    if ((rc = fmu_layout_make(&fcfg, airframe, &l, err)) != SHIMMY_OK) {
+        free(ini);
+        return rc;
+    }
+    char settings[128];
+    snprintf(settings, sizeof settings, "[fmu]\nairframe = %s\n",
+             l.airframe_inputs ? "inputs" : "internal");
+    snprintf(binpath, sizeof binpath, "binaries/linux64/%s.so", id);
+    FILE *f = open_memstream(&xml, &nxml);
+    rc = f ? fmu_write_description(f, &fcfg, &l, id, opt && opt->model_name ? opt->model_name : id)
+           : SHIMMY_ENOMEM;
+    if (f && fclose(f) != 0)
+        rc = SHIMMY_ENOMEM;
+    if (rc)
+        rc = shimmy_error_set(err, SHIMMY_ENOMEM, "fmu: out of memory");
+    if (!rc)
+        rc = slurp(binary, &so, &nso, err);
+    if (!rc && documentation(&l, id, &doc, &ndoc))
+        rc = shimmy_error_set(err, SHIMMY_ENOMEM, "fmu: out of memory");
+    if (!rc) {
+        const zip_entry e[] = {{"modelDescription.xml", xml, nxml, 0100644},
+                               {binpath, so, nso, 0100755},
+                               {"resources/" FMU_RESOURCE_CONFIG, ini, nini, 0100644},
+                               {"resources/" FMU_RESOURCE_SETTINGS, settings, strlen(settings), 0100644},
+                               {"documentation/index.html", doc, ndoc, 0100644}};
+        rc = pack(path, e, 5, err);
+    }
+    free(xml);
+    free(ini);
+    free(so);
+    free(doc);
+    fmu_layout_free(&l);
+    return rc;
+}
