@@ -74,11 +74,10 @@ target_include_directories(shimmy_objects PRIVATE
 if(SHIMMY_MPI)
   target_compile_definitions(shimmy_objects PRIVATE SHIMMY_HAVE_MPI=1)
 endif()
-# Where shimmy_fmu_binary() finds the FMI 2.0 binary: this build's, or the installed one.
+# Where shimmy_fmu_binary() finds the FMI 2.0 binary when it is not beside the library.
 set(SHIMMY_FMU_DEFINITIONS
-    SHIMMY_BUILD_DIR="${CMAKE_BINARY_DIR}/"
-    SHIMMY_FMU_BINARY_BUILD="${CMAKE_BINARY_DIR}/shimmy_fmi2.so"
-    SHIMMY_FMU_BINARY_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/shimmy/fmi2/shimmy_fmi2.so")
+    SHIMMY_FMU_BINARY_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/shimmy/fmi2/shimmy_fmi2.so"
+    SHIMMY_FMU_BINARY_FROM_BIN="../${CMAKE_INSTALL_LIBDIR}/shimmy/fmi2/shimmy_fmi2.so")
 target_compile_definitions(shimmy_objects PRIVATE ${SHIMMY_FMU_DEFINITIONS})
 
 # The static library: what the CLI, tests and benchmarks link (tests call internal functions).

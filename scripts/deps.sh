@@ -2,7 +2,7 @@
 # Install the Debian packages shimmy needs, only those that are missing.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libsundials-dev liblapacke-dev libopenblas-dev
-          libinih-dev libcjson-dev libminizip-dev libxml2-dev gnuplot-nox libopenmpi-dev openmpi-bin
+          libinih-dev libcjson-dev libminizip-dev libxml2-dev unzip gnuplot-nox libopenmpi-dev openmpi-bin
           python3-numpy python3-scipy python3-dev python3-venv python3-cffi python3-pytest
           python3-setuptools python3-wheel python3-matplotlib)
 missing=()

@@ -1,6 +1,8 @@
 /* The FMU of a configuration (docs/fmu.md): modelDescription.xml, the FMI 2.0 binary built
  * with the library (src/fmu/), the effective configuration and the FMU's settings as
  * resources, a documentation page; zipped (minizip) under a temporary name, synced, renamed. */
+#define _GNU_SOURCE /* dladdr */
+#include <dlfcn.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -13,32 +15,40 @@
 
 #include "fmu_internal.h"
 
-#ifndef SHIMMY_FMU_BINARY_BUILD
-#define SHIMMY_FMU_BINARY_BUILD ""
-#endif
 #ifndef SHIMMY_FMU_BINARY_INSTALL
 #define SHIMMY_FMU_BINARY_INSTALL ""
 #endif
-#ifndef SHIMMY_BUILD_DIR
-#define SHIMMY_BUILD_DIR ""
+#ifndef SHIMMY_FMU_BINARY_FROM_BIN /* from an installed program's directory */
+#define SHIMMY_FMU_BINARY_FROM_BIN "../lib/shimmy/fmi2/shimmy_fmi2.so"
 #endif
+
+static const char fmu_anchor = 0; /* an object of this library, to find where it lies */
 
 const char *shimmy_fmu_binary(void)
 {
+    static _Thread_local char found[4200];
     const char *env = getenv("SHIMMY_FMU_BINARY");
     if (env && *env)
         return env;
-    /* a program of the build tree packs that tree's binary; any other the installed one */
-    char exe[4096];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    exe[n > 0 ? n : 0] = 0;
-    int in_build = *SHIMMY_BUILD_DIR && strncmp(exe, SHIMMY_BUILD_DIR, strlen(SHIMMY_BUILD_DIR)) == 0;
-    const char *first = in_build ? SHIMMY_FMU_BINARY_BUILD : SHIMMY_FMU_BINARY_INSTALL;
-    const char *second = in_build ? SHIMMY_FMU_BINARY_INSTALL : SHIMMY_FMU_BINARY_BUILD;
-    if (*first && access(first, R_OK) == 0)
-        return first;
-    if (*second && access(second, R_OK) == 0)
-        return second;
+    /* where an install put it relative to libshimmy.so (or to a program linked statically),
+     * which holds wherever the prefix went; or beside the library in a build tree */
+    Dl_info info;
+    if (dladdr(&fmu_anchor, &info) && info.dli_fname) {
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%s", info.dli_fname);
+        char *slash = strrchr(dir, '/');
+        if (slash)
+            *slash = 0;
+        const char *rel[3] = {"shimmy/fmi2/shimmy_fmi2.so", "shimmy_fmi2.so",
+                              SHIMMY_FMU_BINARY_FROM_BIN};
+        for (int i = 0; slash && i < 3; i++) {
+            snprintf(found, sizeof found, "%s/%s", dir, rel[i]);
+            if (access(found, R_OK) == 0)
+                return found;
+        }
+    }
+    if (*SHIMMY_FMU_BINARY_INSTALL && access(SHIMMY_FMU_BINARY_INSTALL, R_OK) == 0)
+        return SHIMMY_FMU_BINARY_INSTALL;
     return NULL;
 }
 

@@ -117,6 +117,12 @@ int sim_rates(sim_data *sd, double t, const double *s, double *f);
  * t_attach, velocity vz held) and the tyre's deflection in s. */
 void sim_attach_stroke(const shimmy_sim *sim, double t, double *s);
 
+/* The tyre is on the runway: deflected, or just touching and moving down. */
+static inline int sim_on_runway(const double *s)
+{
+    return s[SIM_DELTA] > 0 || (s[SIM_DELTA] == 0 && s[SIM_DELTA_DOT] > 0);
+}
+
 /* Name of entry i of an outside integrator's state (shimmy_sim_ode_name) of a model with or
  * without the landing model, the attachment driven or not; NULL out of range. */
 const char *sim_ode_name(int landing, int driven, int i);

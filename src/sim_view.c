@@ -215,7 +215,7 @@ int shimmy_sim_event_update(shimmy_sim *sim, int *changed, shimmy_error *err)
         c = 1;
     }
     if (sim->sd.landing) {
-        int contact = s[SIM_DELTA] > 0, past = s[SIM_STROKE] > sim->sd.lm.smax;
+        int contact = sim_on_runway(s), past = s[SIM_STROKE] > sim->sd.lm.smax;
         if (p->in_contact && !contact && p->liftoffs++ == 0)
             p->t_liftoff = p->t;
         if (!p->past_stop && past)

@@ -293,7 +293,7 @@ static int reset_to(shimmy_sim *sim, double t, const double *state, shimmy_error
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
     if (sim->sd.landing) {
         const double *s = sim->now.s;
-        sim->now.in_contact = s[SIM_DELTA] > 0 || (s[SIM_DELTA] == 0 && s[SIM_DELTA_DOT] > 0);
+        sim->now.in_contact = sim_on_runway(s);
         sim->now.past_stop = s[SIM_STROKE] > sim->sd.lm.smax;
     }
     sim->now.spun_up = sim_slip(&sim->sd, sim->now.s) <= sim->sd.delta_root;

@@ -40,6 +40,7 @@ for f in include/shimmy.h "$LIBDIR/libshimmy.a" "$LIBDIR/libshimmy.so.$HDR_VERSI
     "$LIBDIR/pkgconfig/shimmy.pc" "$LIBDIR/cmake/shimmy/shimmyConfig.cmake" \
     "$LIBDIR/cmake/shimmy/shimmyConfigVersion.cmake" "$LIBDIR/cmake/shimmy/shimmyTargets.cmake" \
     bin/shimmy share/man/man1/shimmy.1 share/shimmy/examples/rg1.ini \
+    "$LIBDIR/shimmy/fmi2/shimmy_fmi2.so" \
     share/shimmy/examples/somieski.ini share/doc/shimmy/model.md share/doc/shimmy/LICENSE \
     share/doc/shimmy/CHANGELOG.md; do
     check '[ -s "$P/$f" ]' "not installed: $f"
@@ -58,7 +59,7 @@ if command -v groff >/dev/null; then
     groff -man -Tutf8 -ww -z "$P/share/man/man1/shimmy.1" 2>"$TMP/groff.err"
     check '[ ! -s "$TMP/groff.err" ]' "groff warnings in shimmy.1: $(head -5 "$TMP/groff.err")"
 fi
-for c in simulate contact sweep stability assess keys version; do
+for c in simulate contact sweep stability assess fmu keys version; do
     check 'grep -q "^\.SS $c\b" "$P/share/man/man1/shimmy.1"' "shimmy.1 has no section for '$c'"
 done
 
@@ -69,6 +70,14 @@ check '[ "$("$P/bin/shimmy" version)" = "shimmy $HDR_VERSION" ]' "shimmy version
 if ! "$P/bin/shimmy" simulate --no-plot --out "$TMP/sim" >/dev/null 2>"$TMP/sim.err"; then
     bad "installed shimmy simulate failed: $(cat "$TMP/sim.err")"
     finish
+fi
+# the installed `shimmy fmu` packs the installed FMU binary (found from the program's place)
+if "$P/bin/shimmy" fmu "$P/share/shimmy/examples/rg1.ini" --out "$TMP/rg1.fmu" >/dev/null 2>"$TMP/fmu.err"; then
+    unzip -p "$TMP/rg1.fmu" binaries/linux64/rg1.so >"$TMP/rg1.so" 2>/dev/null
+    check 'cmp -s "$TMP/rg1.so" "$P/$LIBDIR/shimmy/fmi2/shimmy_fmi2.so"' \
+        "the installed shimmy fmu did not pack the installed FMU binary"
+else
+    bad "installed shimmy fmu failed: $(cat "$TMP/fmu.err")"
 fi
 # summary.json holds 15 significant digits where they read back within an ulp (cJSON): compare
 # there; the consumers' %.17g values must agree with each other to the bit.

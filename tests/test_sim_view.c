@@ -194,6 +194,10 @@ static void test_events(void)
     CHECK(shimmy_sim_advance(ref, 0.6, NULL, &err) == SHIMMY_OK, "advance: %s", err.message);
     double t_su = shimmy_sim_spinup_time(ref);
     CHECK(shimmy_sim_event_count(sim) == 3, "three indicators");
+    int none = -1;
+    CHECK(shimmy_sim_event_update(sim, &none, &err) == SHIMMY_OK && none == 0 &&
+              shimmy_sim_liftoffs(sim) == 0,
+          "touchdown is no event (the tyre just touching, moving down): changed %d", none);
     double g0[3], g1[3];
     int changed = -1;
     /* just before and just after the spin-up root, by samples of the same run */

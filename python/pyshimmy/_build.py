@@ -32,6 +32,8 @@ CDEF = r"""
 #define SHIMMY_NEED_TYRE ...
 #define SHIMMY_INPUT_SPEED ...
 #define SHIMMY_INPUT_NORMAL_LOAD ...
+#define SHIMMY_INPUT_ATTACHMENT_Z ...
+#define SHIMMY_INPUT_ATTACHMENT_VZ ...
 #define SHIMMY_PARAM_REAL ...
 #define SHIMMY_PARAM_DEGREES ...
 #define SHIMMY_PARAM_INTEGER ...
@@ -181,6 +183,28 @@ int shimmy_sim_output(shimmy_sim *sim, const char *name, double *value, shimmy_e
 double shimmy_sim_spinup_time(const shimmy_sim *sim);
 int shimmy_sim_set_input(shimmy_sim *sim, shimmy_input input, double value, shimmy_error *err);
 double shimmy_sim_input(const shimmy_sim *sim, shimmy_input input);
+int shimmy_sim_set_attachment(shimmy_sim *sim, double z, double vz, shimmy_error *err);
+int shimmy_sim_driven(const shimmy_sim *sim);
+int shimmy_sim_sample_at(shimmy_sim *sim, double t, double t_bound, shimmy_error *err);
+long shimmy_sim_liftoffs(const shimmy_sim *sim);
+long shimmy_sim_bottomings(const shimmy_sim *sim);
+int shimmy_sim_ode_count(const shimmy_sim *sim);
+const char *shimmy_sim_ode_name(const shimmy_sim *sim, int i);
+void shimmy_sim_ode_state(const shimmy_sim *sim, double *x);
+int shimmy_sim_set_view(shimmy_sim *sim, double t, const double *x, shimmy_error *err);
+int shimmy_sim_rates(shimmy_sim *sim, double *xdot, shimmy_error *err);
+int shimmy_sim_event_count(const shimmy_sim *sim);
+int shimmy_sim_event_indicators(shimmy_sim *sim, double *g, shimmy_error *err);
+int shimmy_sim_event_update(shimmy_sim *sim, int *changed, shimmy_error *err);
+typedef struct {
+    const char *identifier;
+    const char *model_name;
+    int airframe_inputs;
+    const char *binary;
+} shimmy_fmu_options;
+const char *shimmy_fmu_binary(void);
+int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *options,
+                      const char *path, shimmy_error *err);
 typedef struct { long steps, rhs_evaluations, jacobian_evaluations, friction_evaluations; }
     shimmy_sim_counters;
 void shimmy_sim_get_counters(const shimmy_sim *sim, shimmy_sim_counters *out);

@@ -245,3 +245,19 @@ class Config:
 
     def __repr__(self):
         return "Config(%r)" % self.source
+
+
+def export_fmu(config, path, identifier="shimmy_gear", airframe_inputs=True, model_name=None):
+    """Write config's gear as an FMI 2.0 FMU (Model Exchange and Co-Simulation) to path, as
+    `shimmy fmu` does (docs/fmu.md). airframe_inputs: for a landing model, the attachment's
+    vertical motion is an input (else the FMU's own sprung mass)."""
+    cfg = config if isinstance(config, Config) else Config(config)
+    opt = ffi.new("shimmy_fmu_options *")
+    ident = ffi.new("char[]", identifier.encode())
+    name = ffi.new("char[]", (model_name or identifier).encode())
+    opt.identifier, opt.model_name = ident, name
+    opt.airframe_inputs = 1 if airframe_inputs else 0
+    opt.binary = ffi.NULL
+    err = ffi.new("shimmy_error *")
+    check(lib.shimmy_fmu_export(cfg._cfg, opt, os.fsencode(path), err), err)
+    return path

@@ -280,6 +280,82 @@ class Simulation:
                              % (value,))
         self._call(lib.shimmy_sim_set_input, lib.SHIMMY_INPUT_NORMAL_LOAD, v)
 
+    def set_attachment(self, z, vz):
+        """Landing model: the caller's airframe moves the attachment from now on, height z (m,
+        + up, 0 at touchdown) and velocity vz (m/s) held until the next call; the stroke
+        follows, the strut force (output "strut_force") acts on the airframe. None, None: the
+        model's own sprung mass again."""
+        if (z is None) != (vz is None):
+            raise ValueError("attachment: expected z and vz, or None for both")
+        z, vz = (float("nan"), float("nan")) if z is None else (float(z), float(vz))
+        if z != z or vz != vz or abs(z) == float("inf") or abs(vz) == float("inf"):
+            if not (z != z and vz != vz):
+                raise ValueError("attachment z = %r, vz = %r: expected finite numbers" % (z, vz))
+        self._call(lib.shimmy_sim_set_attachment, z, vz)
+
+    @property
+    def attachment(self):
+        """(z, vz) of the attachment now (NaN for a given-load model)."""
+        with self._lock:
+            return (lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_ATTACHMENT_Z),
+                    lib.shimmy_sim_input(self._sim, lib.SHIMMY_INPUT_ATTACHMENT_VZ))
+
+    @property
+    def driven(self):
+        """True while the caller drives the attachment."""
+        with self._lock:
+            return bool(lib.shimmy_sim_driven(self._sim))
+
+    def sample_at(self, t, bound=np.inf):
+        """Integrate on towards bound and show the state at t (interpolated): calls with the
+        same bound give the samples of one sampled advance to it, to the bit (a
+        co-simulation's communication points). Returns outputs() at t."""
+        self._call(lib.shimmy_sim_sample_at, float(t), float(bound))
+        return self.outputs()
+
+    @property
+    def ode_names(self):
+        """Names of the entries of ode_state (the state an outside integrator holds)."""
+        with self._lock:
+            n = lib.shimmy_sim_ode_count(self._sim)
+            return [ffi.string(lib.shimmy_sim_ode_name(self._sim, i)).decode() for i in range(n)]
+
+    @property
+    def ode_state(self):
+        """The state an outside integrator holds (Model Exchange), a new array."""
+        x = np.empty(32)
+        with self._lock:
+            lib.shimmy_sim_ode_state(self._sim, ffi.from_buffer("double[]", x))
+            n = lib.shimmy_sim_ode_count(self._sim)
+        return x[:n].copy()
+
+    def set_view(self, t, x):
+        """Set the view to (t, x) for rates(), outputs() and event_indicators()."""
+        a = np.ascontiguousarray(x, dtype=np.float64)
+        if a.shape != (len(self.ode_names),):
+            raise ValueError("view: expected %d values %s" % (len(self.ode_names), self.ode_names))
+        self._call(lib.shimmy_sim_set_view, float(t), ffi.from_buffer("double[]", a))
+
+    def rates(self):
+        """dx/dt of ode_state at the view."""
+        out = np.empty(32)
+        self._call(lib.shimmy_sim_rates, ffi.from_buffer("double[]", out))
+        return out[:len(self.ode_names)].copy()
+
+    def event_indicators(self):
+        """The event indicators at the view (spin-up; tyre contact and bottom stop)."""
+        with self._lock:
+            n = lib.shimmy_sim_event_count(self._sim)
+        g = np.empty(n)
+        self._call(lib.shimmy_sim_event_indicators, ffi.from_buffer("double[]", g))
+        return g
+
+    def event_update(self):
+        """At an event: take the view's spin-up, lift-off and bottoming; True if one happened."""
+        changed = ffi.new("int *")
+        self._call(lib.shimmy_sim_event_update, changed)
+        return bool(changed[0])
+
     @property
     def counters(self):
         """Work since the last reset: steps, rhs, Jacobian and friction evaluations."""
