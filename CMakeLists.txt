@@ -196,6 +196,10 @@ foreach(src ${SHIMMY_BENCH})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/bench)
   target_link_libraries(${name} PRIVATE shimmy)
 endforeach()
+# bench_fmu drives the FMU through the tests' importer.
+target_sources(bench_fmu PRIVATE ${CMAKE_SOURCE_DIR}/tests/fmi_import.c)
+target_link_libraries(bench_fmu PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP ${CMAKE_DL_LIBS})
+add_dependencies(bench_fmu shimmy_fmi2)
 # The C side of bench/bench_python.py: linked to libshimmy.so, the library pyshimmy loads.
 add_executable(friction_loop ${CMAKE_SOURCE_DIR}/bench/friction_loop.c)
 target_include_directories(friction_loop PRIVATE ${CMAKE_SOURCE_DIR}/bench)

@@ -32,7 +32,9 @@ if grep -q 'modelIdentifier="rg1"' md.xml && grep -q 'fmiVersion="2.0"' md.xml; 
     bad "modelDescription.xml: no modelIdentifier rg1 / fmiVersion 2.0"; fi
 # the binary needs libc and libm only, and exports fmi2 functions only
 unzip -p rg1.fmu binaries/linux64/rg1.so >rg1.so
-needed=$(readelf -d rg1.so | awk '/NEEDED/ {gsub(/[\[\]]/, "", $5); print $5}' | sort | tr '\n' ' ')
+# (a sanitized build's binary needs the sanitizers' runtimes too)
+needed=$(readelf -d rg1.so | awk '/NEEDED/ {gsub(/[\[\]]/, "", $5); print $5}' |
+         grep -vE '^lib(asan|ubsan)\.so' | sort | tr '\n' ' ')
 if [ "$needed" = "libc.so.6 libm.so.6 " ]; then ok; else bad "the binary needs: $needed"; fi
 others=$(nm -D --defined-only rg1.so | awk '{print $3}' | grep -v '^fmi2' | tr '\n' ' ')
 if [ -z "$others" ]; then ok; else bad "the binary exports more than fmi2*: $others"; fi

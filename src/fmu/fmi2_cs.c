@@ -2,6 +2,7 @@
  * (shimmy_sim_sample_at) towards the experiment's stop time: communication points leave the
  * trajectory alone, so that steps of run.output_step give shimmy simulate's samples; an input
  * that changes starts the integrator afresh there. Any step size, synchronous only. */
+#include <float.h>
 #include <math.h>
 
 #include "fmu/fmu_runtime.h"
@@ -33,6 +34,12 @@ FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h,
                             "%.17g",
                          t, now);
     double end = t + h;
+    /* a step that ends a few ulps from a multiple of run.output_step (the default
+     * experiment's step) ends on it: an importer's t += h then meets shimmy simulate's
+     * samples, k output_step */
+    double grid = c->cfg.run.output_step, k = nearbyint(end / grid);
+    if (k > 0 && fabs(end - k * grid) <= 4.0 * DBL_EPSILON * fabs(end))
+        end = k * grid;
     if (end > c->t_stop && end - c->t_stop <= 1e-9 * fmax(1.0, fabs(c->t_stop)))
         end = c->t_stop; /* the last step, rounded */
     if (end > c->t_stop)

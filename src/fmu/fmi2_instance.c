@@ -1,5 +1,6 @@
 /* The FMU's instances (fmu_runtime.h): instantiate from the resources, the state machine,
  * logging, set-up and initialisation, terminate, reset, free. */
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -105,9 +106,11 @@ static int resource_dir(const char *uri, char *dir, size_t size)
         return 0;
     size_t n = 0;
     for (; *p && n + 1 < size; p++) {
-        unsigned hex;
-        if (*p == '%' && sscanf(p + 1, "%2x", &hex) == 1) {
-            dir[n++] = (char)hex;
+        if (*p == '%') {
+            if (!isxdigit((unsigned char)p[1]) || !isxdigit((unsigned char)p[2]))
+                return 0;
+            char hex[3] = {p[1], p[2], 0};
+            dir[n++] = (char)strtol(hex, NULL, 16);
             p += 2;
         } else {
             dir[n++] = *p;
@@ -131,6 +134,9 @@ static int load_resources(fmu_instance *c, const char *uri, int *airframe, shimm
     snprintf(path, sizeof path, "%s/%s", dir, FMU_RESOURCE_SETTINGS);
     *airframe = -1;
     int line = ini_parse(path, settings_handler, airframe);
+    if (line == -1)
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot open it: expected the FMU's "
+                                "resources there (fmuResourceLocation '%s')", path, uri);
     if (line != 0 || *airframe < 0)
         return shimmy_error_set(err, SHIMMY_EIO,
                                 "%s: expected [fmu] airframe = inputs | internal (line %d)",
@@ -150,7 +156,8 @@ static int instance_load(fmu_instance *c, const char *uri, shimmy_error *err)
         return rc;
     fmu_guid(&c->cfg, c->layout.airframe_inputs, c->guid);
     c->start = calloc((size_t)c->layout.nstates + 1, sizeof *c->start);
-    if (!c->start)
+    c->start_set = calloc((size_t)c->layout.nstates + 1, 1);
+    if (!c->start || !c->start_set)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
     for (int i = 0; i < c->layout.n; i++) {
         const fmu_var *v = &c->layout.var[i];
@@ -174,7 +181,9 @@ static void instance_release(fmu_instance *c)
     c->model = NULL;
     fmu_layout_free(&c->layout);
     free(c->start);
+    free(c->start_set);
     c->start = NULL;
+    c->start_set = NULL;
     for (int i = 0; i < c->nstrings; i++)
         free(c->strings[i]);
     c->nstrings = 0;
@@ -282,8 +291,8 @@ FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tol_d
     c->stop_defined = stop_defined != fmi2False;
     c->t_stop = c->stop_defined ? t_stop : INFINITY;
     c->tol_defined = tol_defined != fmi2False;
-    if (c->tol_defined && c->type == fmi2CoSimulation) { /* the relative tolerance of CVODE */
-        c->cfg.run.rtol = tol;
+    if (c->tol_defined && c->type == fmi2CoSimulation && tol != c->cfg.run.rtol) {
+        c->cfg.run.rtol = tol; /* the relative tolerance of CVODE */
         c->cfg_dirty = 1;
     }
     return fmi2OK;
@@ -291,8 +300,9 @@ FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tol_d
 
 fmi2Status fmu_ready(fmu_instance *c)
 {
-    if (c->model && !c->cfg_dirty && !c->reset_needed)
+    if (c->model && !c->cfg_dirty && (!c->reset_needed || c->restored))
         return fmi2OK;
+    c->restored = 0; /* a parameter changed: the model and its start are made again */
     if (c->model && !c->cfg_dirty)
         return fmu_restart(c);
     shimmy_sim_delete(c->sim);
@@ -315,7 +325,8 @@ fmi2Status fmu_restart(fmu_instance *c)
 {
     shimmy_error err = {0};
     c->reset_needed = 0;
-    /* the start: the touchdown state at the start time, with the states' start values */
+    /* the start: the touchdown state of [run] at the start time, with the start values the
+     * importer set */
     double s[SHIMMY_NSTATE_LANDING] = {0};
     shimmy_sim_state(c->sim, s);
     static const char *const names[SHIMMY_NSTATE_LANDING] = {
@@ -323,7 +334,9 @@ fmi2Status fmu_restart(fmu_instance *c)
         "delta", "stroke", "delta_dot", "stroke_dot"};
     for (int i = 0; i < c->layout.n; i++) {
         const fmu_var *v = &c->layout.var[i];
-        for (int k = 0; v->source == FMU_STATE && k < shimmy_sim_state_count(c->sim); k++)
+        for (int k = 0; v->source == FMU_STATE && c->start_set[v->index] &&
+                        k < shimmy_sim_state_count(c->sim);
+             k++)
             if (strcmp(v->name, names[k]) == 0)
                 s[k] = c->start[v->index];
     }
@@ -389,7 +402,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp)
     c->t_start = 0.0;
     c->t_stop = INFINITY;
     c->stop_defined = c->tol_defined = 0;
-    c->start_set = 0;
+    c->restored = 0;
     if (instance_load(c, c->resources, &err) != SHIMMY_OK)
         return fmu_fail(c, "fmi2Reset", &err, 1);
     c->state = ST_INSTANTIATED;

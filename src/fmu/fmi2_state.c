@@ -6,20 +6,33 @@
 #include <string.h>
 
 #include "fmu/fmu_runtime.h"
+#include "hash.h"
 
 #define STATE_MAGIC "SHFMU2S1"
 
 typedef struct {
     char magic[8];
     char guid[40];
-    uint64_t size; /* of the whole blob */
+    uint64_t size;  /* of the whole blob */
+    uint64_t check; /* FNV-1a of the whole blob with this field 0: a state changed is refused */
     int32_t state, type;
     double t_start, t_stop;
     int32_t stop_defined, load_from_input;
     double input[4];
 } state_head;
 
-enum { SAVABLE = ST_EVENT | ST_CONTINUOUS | ST_STEP | ST_TERMINATED };
+/* A state can be taken and set back in every mode (the standard's table); before the
+ * initialisation ends the model is made first, and a state set then is kept by it. */
+enum { SAVABLE = ST_ANY & ~ST_ERROR, BEFORE_INIT = ST_INSTANTIATED | ST_INIT };
+
+static uint64_t blob_hash(const char *blob, size_t size)
+{
+    state_head h;
+    memcpy(&h, blob, sizeof h);
+    h.check = 0;
+    uint64_t x = hash_fnv1a64(&h, sizeof h, HASH_FNV64_BASIS);
+    return hash_fnv1a64(blob + sizeof h, size - sizeof h, x);
+}
 
 static int blob_valid(const fmu_instance *c, const void *blob, size_t size)
 {
@@ -28,7 +41,8 @@ static int blob_valid(const fmu_instance *c, const void *blob, size_t size)
         return 0;
     memcpy(&h, blob, sizeof h);
     return memcmp(h.magic, STATE_MAGIC, 8) == 0 && h.size == size &&
-           memcmp(h.guid, c->guid, sizeof h.guid) == 0 && h.type == (int32_t)c->type;
+           memcmp(h.guid, c->guid, sizeof h.guid) == 0 && h.type == (int32_t)c->type &&
+           h.check == blob_hash(blob, size);
 }
 
 FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *out)
@@ -38,6 +52,8 @@ FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *out)
         return fmi2Error;
     if (!out)
         return fmu_error(c, "fmi2GetFMUstate: a NULL FMUstate pointer");
+    if (fmu_ready(c) != fmi2OK)
+        return fmi2Error;
     size_t n = shimmy_sim_state_size(c->sim), size = sizeof(state_head) + n;
     /* a state given back is reused, if it is ours and large enough */
     char *blob = *out;
@@ -68,6 +84,8 @@ FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *out)
         *out = NULL;
         return fmu_fail(c, "fmi2GetFMUstate", &err, 0);
     }
+    h.check = blob_hash(blob, size);
+    memcpy(blob, &h, sizeof h);
     *out = blob;
     return fmi2OK;
 }
@@ -83,9 +101,14 @@ FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state)
     state_head h;
     memcpy(&h, blob, sizeof h);
     shimmy_error err = {0};
+    if (fmu_ready(c) != fmi2OK)
+        return fmi2Error;
     if (shimmy_sim_restore(c->sim, blob + sizeof h, (size_t)h.size - sizeof h, &err) != SHIMMY_OK)
         return fmu_fail(c, "fmi2SetFMUstate", &err, 1);
-    c->state = h.state;
+    if (c->state & BEFORE_INIT)
+        c->restored = 1; /* the initialisation goes on from it */
+    else if (!(h.state & BEFORE_INIT))
+        c->state = h.state;
     c->t_start = h.t_start;
     c->t_stop = h.t_stop;
     c->stop_defined = h.stop_defined;

@@ -231,8 +231,19 @@ static fmi2Status set_one(fmu_instance *c, const char *fn, const fmu_var *v, dou
         c->input[v->index] = value;
         *inputs = 1;
         return fmi2OK;
-    case FMU_STATE:
     case FMU_PARAMETER:
+        if (v->type == FMU_ENUMERATION) {
+            const shimmy_param *p = shimmy_param_at(v->index);
+            int k = 0;
+            while (p->choices[k])
+                k++;
+            if (!(value >= 1 && value <= k && value == floor(value)))
+                return fmu_error(c, "%s: %s = %g: expected an item value 1..%d of its "
+                                    "enumeration (%s = 1, ...)",
+                                 fn, v->name, value, k, p->choices[0]);
+        }
+        /* fall through */
+    case FMU_STATE:
     case FMU_LOAD_FROM_INPUT:
         if (!before_init || strcmp(v->causality, "calculatedParameter") == 0 ||
             (v->source == FMU_STATE && (!v->initial || strcmp(v->initial, "exact") != 0)))
@@ -248,7 +259,7 @@ static fmi2Status set_one(fmu_instance *c, const char *fn, const fmu_var *v, dou
     c->reset_needed = 1; /* the start made again at its next use */
     if (v->source == FMU_STATE) {
         c->start[v->index] = value;
-        c->start_set = 1;
+        c->start_set[v->index] = 1;
     } else if (v->source == FMU_LOAD_FROM_INPUT) {
         c->load_from_input = value != 0;
     } else if (shimmy_config_set_number(&c->cfg, v->name,

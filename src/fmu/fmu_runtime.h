@@ -80,6 +80,7 @@ typedef struct {
     shimmy_config cfg;  /* the resources' configuration with the parameters set */
     int cfg_dirty;      /* a parameter changed since the model was made */
     int reset_needed;   /* a start value or an input changed since the start was made */
+    int restored;       /* a state was set before the initialisation ended: keep it */
     fmu_layout layout;
     shimmy_model *model;
     shimmy_sim *sim;
@@ -89,7 +90,7 @@ typedef struct {
     double input[4];     /* by shimmy_input */
     int load_from_input; /* fmu.load_from_input */
     double *start;       /* start values of the states with initial exact */
-    int start_set;       /* one of them was set */
+    unsigned char *start_set; /* which of them the importer set (the rest follow [run]) */
     char *strings[8];    /* the texts fmi2GetString returned last (valid until the next call) */
     int nstrings;
 } fmu_instance;
