@@ -185,7 +185,7 @@ struct shimmy_sim {
     int dq_jacobian;
     int failed; /* the integrator failed: nothing but a reset or restore */
     int stale;  /* inputs or the state changed since the integrator started: restart first */
-    double bound; /* the stop time the integrator was last given (INFINITY: none) */
+    double bound; /* the stop time CVODE was last given (INFINITY: none since the start) */
 };
 
 /* A model of cfg with a borrowed law, or (friction NULL) its own, prepared for the aspects of

@@ -364,6 +364,7 @@ int advance_calls(shimmy_sim *sim, double t_stop, double step,
     int flag = CVodeSetStopTime(sim->mem, t_stop);
     if (flag)
         return solver_failure(sim, flag, err);
+    sim->bound = t_stop;
     for (;;) {
         if (max_calls >= 0 && *ncalls >= max_calls)
             return SHIMMY_OK;
@@ -430,6 +431,7 @@ int step_call(shimmy_sim *sim, double t_limit, shimmy_error *err)
     int flag = CVodeSetStopTime(sim->mem, t_limit);
     if (flag)
         return solver_failure(sim, flag, err);
+    sim->bound = t_limit;
     double t = sim->now.t;
     flag = CVode(sim->mem, t_limit, sim->y, &t, CV_ONE_STEP);
     take_state(sim, t);
@@ -498,9 +500,11 @@ int shimmy_sim_sample_at(shimmy_sim *sim, double t, double t_bound, shimmy_error
                                 t, t_bound, sim->now.t);
     if (t == sim->now.t)
         return SHIMMY_OK;
-    /* a bound already given cannot be lifted or moved back: start afresh for that */
-    if (!sim->stale && sim->bound != t_bound && !(isinf(t_bound) && isinf(sim->bound)) &&
-        (isinf(t_bound) || t_bound < sim->bound))
+    /* a stop time already given cannot be lifted, nor set behind CVODE: start afresh then */
+    double tn = sim->now.t;
+    if (sim->mem)
+        CVodeGetCurrentTime(sim->mem, &tn);
+    if (!sim->stale && ((isinf(t_bound) && isfinite(sim->bound)) || t_bound < tn))
         sim->stale = 1;
     int rc = integrator_ready(sim, 0, err);
     long ncalls = 0;

@@ -1532,6 +1532,17 @@ static void test_params(void)
 
 /* In initialization mode the initial unknowns are there: the outputs at t = 0 as simulate's
  * first row. */
+/* A state's start read before the initialisation follows [run] as set. */
+static void test_start_follows_run(void)
+{
+    inst_t *a = inst_new(rg1, fmi2CoSimulation, "start_follows_run");
+    CHECK(a && !set_real(a, "run.y0", 1e-3), "run.y0 set");
+    if (a)
+        CHECK(get_real(a, "y") == 1e-3, "y before initialisation after run.y0 = 1e-3: %g",
+              get_real(a, "y"));
+    inst_free(a);
+}
+
 static void test_initial_unknowns(void)
 {
     inst_t *in = inst_new(rg1, fmi2CoSimulation, "init_mode");
@@ -2609,7 +2620,8 @@ int main(void)
         test_cs_variable_steps();
         test_cs_tolerance();
         test_params();
-        test_initial_unknowns();
+        test_start_follows_run();
+    test_initial_unknowns();
         printf("3. Model Exchange\n");
         test_me_rk4();
         test_me_cvode();

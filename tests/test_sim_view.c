@@ -110,6 +110,41 @@ static void check_samples(const char *name, double t_end, double h)
     shimmy_model_delete(model);
 }
 
+/* Samples after an advance go on with its integrator: an advance to 0.1 s, then samples to
+ * 0.3 s, equal an advance to 0.1 s then a sampled advance to 0.3 s, to the bit. */
+static void test_samples_after_advance(void)
+{
+    shimmy_config cfg = config("rg1.ini", 0.3);
+    shimmy_model *model = NULL;
+    shimmy_sim *a = NULL, *b = NULL;
+    shimmy_error err = {0};
+    make(&cfg, &model, &a);
+    CHECK(shimmy_sim_make(model, &b, &err) == SHIMMY_OK, "sim: %s", err.message);
+    rows r = {0};
+    shimmy_sampling smp = {1e-3, keep_row, &r};
+    CHECK(shimmy_sim_advance(a, 0.1, NULL, &err) == 0 && shimmy_sim_advance(a, 0.3, &smp, &err) == 0,
+          "advances: %s", err.message);
+    CHECK(shimmy_sim_advance(b, 0.1, NULL, &err) == 0, "advance: %s", err.message);
+    long bad = 0;
+    for (long k = 101; k <= 300; k++) {
+        double row[SHIMMY_NCOL] = {0};
+        shimmy_sim_sample_at(b, k < 300 ? (double)k * 1e-3 : 0.3, 0.3, &err);
+        shimmy_sim_outputs(b, row, &err);
+        bad += (size_t)(k - 101) >= r.n ||
+               memcmp(row, r.rows + (k - 101) * SHIMMY_NCOL, SHIMMY_NCOL_GEAR * sizeof *row) != 0;
+    }
+    shimmy_sim_counters ca, cb;
+    shimmy_sim_get_counters(a, &ca);
+    shimmy_sim_get_counters(b, &cb);
+    CHECK(bad == 0 && ca.steps == cb.steps,
+          "samples after an advance: %ld of 200 differ, %ld steps against %ld", bad, cb.steps,
+          ca.steps);
+    free(r.rows);
+    shimmy_sim_delete(a);
+    shimmy_sim_delete(b);
+    shimmy_model_delete(model);
+}
+
 static void test_samples(void)
 {
     check_samples("rg1.ini", 1.0, 1e-3);
@@ -242,6 +277,7 @@ static void test_events(void)
 int main(void)
 {
     test_samples();
+    test_samples_after_advance();
     test_rates();
     test_events();
     return check_report("test_sim_view");

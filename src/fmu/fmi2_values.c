@@ -108,7 +108,7 @@ static int value_of(fmu_instance *c, const fmu_var *v, view_cache *vc, double *o
     default:
         break;
     }
-    if (!c->sim && v->source == FMU_STATE && c->state == ST_INSTANTIATED) {
+    if (v->source == FMU_STATE && c->state == ST_INSTANTIATED && c->start_set[v->index]) {
         *out = c->start[v->index];
         return SHIMMY_OK;
     }
@@ -127,7 +127,12 @@ static fmi2Status get_numbers(fmi2Component comp, const char *fn, fmu_type type,
         return fmi2Error;
     if (n && (!vr || !out))
         return fmu_error(c, "%s: %zu values and a NULL array", fn, n);
-    if (c->state == ST_INIT && fmu_ready(c) != fmi2OK)
+    int states = 0; /* a state's start before initialisation follows [run] as set */
+    for (size_t i = 0; c->state == ST_INSTANTIATED && i < n; i++) {
+        int k = fmu_layout_find(&c->layout, type, vr[i]);
+        states |= k >= 0 && c->layout.var[k].source == FMU_STATE;
+    }
+    if ((c->state == ST_INIT || states) && fmu_ready(c) != fmi2OK)
         return fmi2Error;
     view_cache vc = {0};
     shimmy_error err = {0};
@@ -152,39 +157,36 @@ FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[
     return get_numbers(c, "fmi2GetReal", FMU_REAL, vr, n, value);
 }
 
-/* Integers and Booleans through a buffer of doubles, a chunk at a time. */
+/* Integers and Booleans (both int) through a buffer of doubles, a chunk at a time. */
 #define CHUNK 64
+
+static fmi2Status get_ints(fmi2Component c, const char *fn, fmu_type type,
+                           const fmi2ValueReference vr[], size_t n, int value[])
+{
+    double buf[CHUNK];
+    if (n == 0)
+        return get_numbers(c, fn, type, vr, 0, NULL);
+    for (size_t i = 0; i < n; i += CHUNK) {
+        size_t m = n - i < CHUNK ? n - i : CHUNK;
+        fmi2Status st = get_numbers(c, fn, type, vr ? vr + i : NULL, m, value ? buf : NULL);
+        if (st != fmi2OK)
+            return st;
+        for (size_t k = 0; k < m; k++)
+            value[i + k] = type == FMU_BOOLEAN ? buf[k] != 0 : (int)buf[k];
+    }
+    return fmi2OK;
+}
 
 FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                       fmi2Integer value[])
 {
-    double buf[CHUNK];
-    for (size_t i = 0; i < n; i += CHUNK) {
-        size_t m = n - i < CHUNK ? n - i : CHUNK;
-        fmi2Status st = get_numbers(c, "fmi2GetInteger", FMU_INTEGER, vr ? vr + i : NULL, m,
-                                    value ? buf : NULL);
-        if (st != fmi2OK)
-            return st;
-        for (size_t k = 0; k < m; k++)
-            value[i + k] = (fmi2Integer)buf[k];
-    }
-    return n ? fmi2OK : get_numbers(c, "fmi2GetInteger", FMU_INTEGER, vr, 0, NULL);
+    return get_ints(c, "fmi2GetInteger", FMU_INTEGER, vr, n, value);
 }
 
 FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                       fmi2Boolean value[])
 {
-    double buf[CHUNK];
-    for (size_t i = 0; i < n; i += CHUNK) {
-        size_t m = n - i < CHUNK ? n - i : CHUNK;
-        fmi2Status st = get_numbers(c, "fmi2GetBoolean", FMU_BOOLEAN, vr ? vr + i : NULL, m,
-                                    value ? buf : NULL);
-        if (st != fmi2OK)
-            return st;
-        for (size_t k = 0; k < m; k++)
-            value[i + k] = buf[k] != 0 ? fmi2True : fmi2False;
-    }
-    return n ? fmi2OK : get_numbers(c, "fmi2GetBoolean", FMU_BOOLEAN, vr, 0, NULL);
+    return get_ints(c, "fmi2GetBoolean", FMU_BOOLEAN, vr, n, value);
 }
 
 FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[],
@@ -301,36 +303,33 @@ FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[
     return set_numbers(c, "fmi2SetReal", FMU_REAL, vr, n, value);
 }
 
-FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
-                                      const fmi2Integer value[])
+static fmi2Status set_ints(fmi2Component c, const char *fn, fmu_type type,
+                           const fmi2ValueReference vr[], size_t n, const int value[])
 {
     double buf[CHUNK];
+    if (n == 0)
+        return set_numbers(c, fn, type, vr, 0, NULL);
     for (size_t i = 0; i < n; i += CHUNK) {
         size_t m = n - i < CHUNK ? n - i : CHUNK;
         for (size_t k = 0; value && k < m; k++)
-            buf[k] = value[i + k];
-        fmi2Status st = set_numbers(c, "fmi2SetInteger", FMU_INTEGER, vr ? vr + i : NULL, m,
-                                    value ? buf : NULL);
+            buf[k] = type == FMU_BOOLEAN ? value[i + k] != fmi2False : value[i + k];
+        fmi2Status st = set_numbers(c, fn, type, vr ? vr + i : NULL, m, value ? buf : NULL);
         if (st != fmi2OK)
             return st;
     }
-    return n ? fmi2OK : set_numbers(c, "fmi2SetInteger", FMU_INTEGER, vr, 0, NULL);
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                      const fmi2Integer value[])
+{
+    return set_ints(c, "fmi2SetInteger", FMU_INTEGER, vr, n, value);
 }
 
 FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                       const fmi2Boolean value[])
 {
-    double buf[CHUNK];
-    for (size_t i = 0; i < n; i += CHUNK) {
-        size_t m = n - i < CHUNK ? n - i : CHUNK;
-        for (size_t k = 0; value && k < m; k++)
-            buf[k] = value[i + k] != fmi2False;
-        fmi2Status st = set_numbers(c, "fmi2SetBoolean", FMU_BOOLEAN, vr ? vr + i : NULL, m,
-                                    value ? buf : NULL);
-        if (st != fmi2OK)
-            return st;
-    }
-    return n ? fmi2OK : set_numbers(c, "fmi2SetBoolean", FMU_BOOLEAN, vr, 0, NULL);
+    return set_ints(c, "fmi2SetBoolean", FMU_BOOLEAN, vr, n, value);
 }
 
 FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[],
