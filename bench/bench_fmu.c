@@ -61,7 +61,7 @@ int main(int argc, char **argv)
         return 1;
     }
     snprintf(path, sizeof path, "%s/rg1.fmu", dir);
-    shimmy_fmu_options opt = {"rg1", NULL, 1, NULL};
+    shimmy_fmu_options opt = {"rg1", NULL, 1, NULL, 2};
     fmu_t *fmu = NULL;
     if (shimmy_fmu_export(&cfg, &opt, path, &err) || fmu_open(path, &fmu, msg, sizeof msg)) {
         fprintf(stderr, "bench_fmu: %s %s\n", err.message, msg);

@@ -1,5 +1,6 @@
 /* shimmy fmu CONFIG [--set SECTION.KEY=VALUE]... [--out FILE] [--name ID] [--airframe A]
- * The gear of CONFIG as an FMI 2.0 FMU, Model Exchange and Co-Simulation (docs/fmu.md). */
+ *                   [--fmi 2|3]
+ * The gear of CONFIG as an FMI 2.0 or 3.0 FMU, Model Exchange and Co-Simulation (docs/fmu.md). */
 #include <stdio.h>
 #include <string.h>
 
@@ -9,11 +10,11 @@
 
 static const char usage[] =
     "usage: shimmy fmu CONFIG [--set SECTION.KEY=VALUE]... [--out FILE] [--name ID]\n"
-    "                  [--airframe inputs|internal]\n"
+    "                  [--airframe inputs|internal] [--fmi 2|3]\n"
     "\n"
-    "Writes the gear of CONFIG as an FMI 2.0 FMU (Model Exchange and Co-Simulation, x86_64\n"
-    "Linux) to FILE (default ID.fmu). Every key of CONFIG (with the overrides) is a parameter\n"
-    "of the FMU; docs/fmu.md lists its inputs, outputs and states.\n"
+    "Writes the gear of CONFIG as an FMI 2.0 (or 3.0) FMU, Model Exchange and Co-Simulation\n"
+    "for x86_64 Linux, to FILE (default ID.fmu). Every key of CONFIG (with the overrides) is a\n"
+    "parameter of the FMU; docs/fmu.md lists its inputs, outputs and states.\n"
     "\n"
     "  --set S.K=V       override a key of CONFIG (repeatable; checked together)\n"
     "  --out FILE        the FMU to write (default ID.fmu)\n"
@@ -21,7 +22,8 @@ static const char usage[] =
     "                    (default: CONFIG's file name made one, e.g. rg1_landing)\n"
     "  --airframe A      landing models: 'inputs' (default), the airframe's vertical\n"
     "                    motion at the attachment is an input and the strut force an\n"
-    "                    output; 'internal', the FMU's own sprung mass\n";
+    "                    output; 'internal', the FMU's own sprung mass\n"
+    "  --fmi 2|3         the standard (default 2)\n";
 
 /* CONFIG's base name without its extension, as a C identifier. */
 static void identifier_of(const char *config, char *id, size_t size)
@@ -42,11 +44,13 @@ int cmd_fmu(int argc, char **argv)
 {
     const char *cmd = "fmu", *config = NULL, *out = NULL, *name = NULL, *airframe = "inputs";
     cli_list sets = {.n = 0};
+    int fmi = 2;
     const cli_option options[] = {
         {"--set", CLI_LIST, "SECTION.KEY=VALUE", &sets, 0, 0},
         {"--out", CLI_VALUE, "FILE", &out, 0, 0},
         {"--name", CLI_VALUE, "ID", &name, 0, 0},
         {"--airframe", CLI_VALUE, "inputs|internal", &airframe, 0, 0},
+        {"--fmi", CLI_INT, "2|3", &fmi, 2, 3},
         {NULL, CLI_FLAG, NULL, NULL, 0, 0},
     };
     const cli_command c = {cmd, usage, options, "CONFIG", &config, 0};
@@ -74,10 +78,10 @@ int cmd_fmu(int argc, char **argv)
     int need = SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN;
     if (cli_load_config(config, need, sets.item, sets.n, &cfg, &err))
         return cli_fail(cmd, &err);
-    shimmy_fmu_options opt = {name ? name : id, NULL, strcmp(airframe, "inputs") == 0, NULL};
+    shimmy_fmu_options opt = {name ? name : id, NULL, strcmp(airframe, "inputs") == 0, NULL, fmi};
     if (shimmy_fmu_export(&cfg, &opt, out, &err))
         return cli_fail(cmd, &err);
-    printf("shimmy fmu: wrote %s (FMI 2.0, Model Exchange and Co-Simulation, %s)\n", out,
+    printf("shimmy fmu: wrote %s (FMI %d.0, Model Exchange and Co-Simulation, %s)\n", out, fmi,
            opt.identifier);
     return 0;
 }

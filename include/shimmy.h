@@ -704,8 +704,8 @@ int shimmy_sim_event_indicators(shimmy_sim *sim, double *g, shimmy_error *err);
 int shimmy_sim_event_update(shimmy_sim *sim, int *changed, shimmy_error *err);
 
 /* ============================================================================================
- * FMU export (docs/fmu.md): the gear as an FMI 2.0 Functional Mock-up Unit, Model Exchange
- * and Co-Simulation, for x86_64 Linux
+ * FMU export (docs/fmu.md): the gear as an FMI 2.0 or 3.0 Functional Mock-up Unit, Model
+ * Exchange and Co-Simulation, for x86_64 Linux
  * ========================================================================================== */
 
 /* Options of an export. */
@@ -715,19 +715,21 @@ typedef struct {
     const char *model_name; /* modelName; NULL: the identifier */
     int airframe_inputs;    /* landing model: the attachment's motion as inputs (1), or the
                                FMU's own sprung mass (0) */
-    const char *binary;     /* the FMI 2.0 binary to pack; NULL: shimmy_fmu_binary() */
+    const char *binary;     /* the FMU binary to pack; NULL: shimmy_fmu_binary() */
+    int fmi_version;        /* the standard: 2 (0 too) or 3 */
 } shimmy_fmu_options;
 
-/* Path of the FMI 2.0 binary (shimmy_fmi2.so) built with this library: $SHIMMY_FMU_BINARY,
- * else the installed one (or the build tree's); NULL if there is none. */
+/* Path of the FMU binary (shimmy_fmi2.so, the FMI 2.0 and 3.0 functions) built with this
+ * library: $SHIMMY_FMU_BINARY, else the installed one (or the build tree's); NULL if none. */
 const char *shimmy_fmu_binary(void);
 
 /* Write the modelDescription.xml of cfg's FMU. */
 int shimmy_fmu_write_description(FILE *out, const shimmy_config *cfg,
                                  const shimmy_fmu_options *options, shimmy_error *err);
 
-/* Write cfg's FMU to path (a zip: modelDescription.xml, binaries/linux64/ID.so, resources/,
- * documentation/), under a temporary name until it is complete and synced. */
+/* Write cfg's FMU to path (a zip: modelDescription.xml, binaries/linux64/ID.so or for FMI 3.0
+ * binaries/x86_64-linux/ID.so, resources/, documentation/), under a temporary name until it
+ * is complete and synced. */
 int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *options,
                       const char *path, shimmy_error *err);
 

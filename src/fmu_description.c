@@ -75,7 +75,7 @@ int fmu_unit_parse(const char *text, fmu_unit *u)
 
 /* ---- XML ---- */
 
-static void xml_text(FILE *f, const char *s)
+void fmu_xml_text(FILE *f, const char *s)
 {
     for (; *s; s++) {
         switch (*s) {
@@ -89,16 +89,16 @@ static void xml_text(FILE *f, const char *s)
     }
 }
 
-static void xml_attr(FILE *f, const char *name, const char *value)
+void fmu_xml_attr(FILE *f, const char *name, const char *value)
 {
     if (!value)
         return;
     fprintf(f, " %s=\"", name);
-    xml_text(f, value);
+    fmu_xml_text(f, value);
     fputc('"', f);
 }
 
-static void write_units(FILE *f, const fmu_layout *l)
+void fmu_write_units(FILE *f, const fmu_layout *l)
 {
     fputs("  <UnitDefinitions>\n", f);
     for (int i = 0; i < l->n; i++) {
@@ -110,7 +110,7 @@ static void write_units(FILE *f, const fmu_layout *l)
         if (!u || seen || !fmu_unit_parse(u, &su))
             continue;
         fputs("    <Unit", f);
-        xml_attr(f, "name", u);
+        fmu_xml_attr(f, "name", u);
         fputs("><BaseUnit", f);
         const int exps[4] = {su.kg, su.m, su.s, su.rad};
         const char *names[4] = {"kg", "m", "s", "rad"};
@@ -133,11 +133,11 @@ static void write_types(FILE *f, const fmu_layout *l)
             continue;
         const shimmy_param *p = shimmy_param_at(v->index);
         fputs("    <SimpleType", f);
-        xml_attr(f, "name", v->name);
+        fmu_xml_attr(f, "name", v->name);
         fputs("><Enumeration>", f);
         for (int k = 0; p->choices[k]; k++) {
             fputs("<Item", f);
-            xml_attr(f, "name", p->choices[k]);
+            fmu_xml_attr(f, "name", p->choices[k]);
             fprintf(f, " value=\"%d\"/>", k + 1);
         }
         fputs("</Enumeration></SimpleType>\n", f);
@@ -154,7 +154,7 @@ static void write_start(FILE *f, const fmu_var *v)
     case FMU_INTEGER: fprintf(f, " start=\"%d\"", (int)v->start); break;
     case FMU_ENUMERATION: fprintf(f, " start=\"%d\"", (int)v->start + 1); break;
     case FMU_BOOLEAN: fprintf(f, " start=\"%s\"", v->start != 0 ? "true" : "false"); break;
-    case FMU_STRING: xml_attr(f, "start", v->start_text); break;
+    case FMU_STRING: fmu_xml_attr(f, "start", v->start_text); break;
     }
 }
 
@@ -165,16 +165,16 @@ static void write_variables(FILE *f, const fmu_layout *l)
     for (int i = 0; i < l->n; i++) {
         const fmu_var *v = &l->var[i];
         fprintf(f, "    <!-- %d -->\n    <ScalarVariable", i + 1);
-        xml_attr(f, "name", v->name);
+        fmu_xml_attr(f, "name", v->name);
         fprintf(f, " valueReference=\"%u\"", v->vr);
-        xml_attr(f, "description", v->description);
-        xml_attr(f, "causality", v->causality);
-        xml_attr(f, "variability", v->variability);
-        xml_attr(f, "initial", v->initial);
+        fmu_xml_attr(f, "description", v->description);
+        fmu_xml_attr(f, "causality", v->causality);
+        fmu_xml_attr(f, "variability", v->variability);
+        fmu_xml_attr(f, "initial", v->initial);
         fprintf(f, ">\n      <%s", elements[v->type]);
         if (v->type == FMU_ENUMERATION)
-            xml_attr(f, "declaredType", v->name);
-        xml_attr(f, "unit", v->unit);
+            fmu_xml_attr(f, "declaredType", v->name);
+        fmu_xml_attr(f, "unit", v->unit);
         write_start(f, v);
         if (v->state_of >= 0)
             fprintf(f, " derivative=\"%d\"", v->state_of + 1);
@@ -183,9 +183,10 @@ static void write_variables(FILE *f, const fmu_layout *l)
     fputs("  </ModelVariables>\n", f);
 }
 
-/* Indices (1-based) of the knowns an output or a derivative may depend on: the mechanical
- * states (not the energy integrals, which feed nothing back) and the inputs. */
-static void write_knowns(FILE *f, const fmu_layout *l)
+/* The knowns an output or a derivative may depend on, as 1-based indices (FMI 2.0) or value
+ * references (FMI 3.0): the mechanical states (not the energy integrals, which feed nothing
+ * back) and the inputs. */
+void fmu_write_knowns(FILE *f, const fmu_layout *l, int by_vr)
 {
     const char *sep = "";
     for (int i = 0; i < l->n; i++) {
@@ -193,14 +194,15 @@ static void write_knowns(FILE *f, const fmu_layout *l)
         int energy = v->source == FMU_STATE &&
                      (strstr(v->name, "dissipation") || strcmp(v->name, "work_aircraft") == 0);
         if ((v->source == FMU_STATE && !energy) || v->source == FMU_INPUT) {
-            fprintf(f, "%s%d", sep, i + 1);
+            fprintf(f, "%s%u", sep, by_vr ? v->vr : (unsigned)i + 1);
             sep = " ";
         }
     }
 }
 
-/* der(q) = q_dot: the index of the velocity state of a position state, 0 if none. */
-static int velocity_of(const fmu_layout *l, const fmu_var *state)
+/* der(q) = q_dot: 1 + the variable index of the velocity state of a position state, 0 if
+ * none. */
+int fmu_velocity_of(const fmu_layout *l, const fmu_var *state)
 {
     char name[FMU_NAME_MAX + 8];
     snprintf(name, sizeof name, "%s_dot", state->name);
@@ -221,7 +223,7 @@ static void write_structure(FILE *f, const fmu_layout *l)
         if (v->source == FMU_STATE)
             fprintf(f, "%d", i + 1);
         else if (strcmp(v->variability, "continuous") == 0)
-            write_knowns(f, l);
+            fmu_write_knowns(f, l, 0);
         fputs("\"/>\n", f);
     }
     fputs("    </Outputs>\n    <Derivatives>\n", f);
@@ -229,12 +231,12 @@ static void write_structure(FILE *f, const fmu_layout *l)
         const fmu_var *v = &l->var[i];
         if (v->source != FMU_DERIVATIVE)
             continue;
-        int vel = velocity_of(l, &l->var[v->state_of]);
+        int vel = fmu_velocity_of(l, &l->var[v->state_of]);
         fprintf(f, "      <Unknown index=\"%d\" dependencies=\"", i + 1);
         if (vel)
             fprintf(f, "%d", vel);
         else
-            write_knowns(f, l);
+            fmu_write_knowns(f, l, 0);
         fputs("\"/>\n", f);
     }
     fputs("    </Derivatives>\n    <InitialUnknowns>\n", f);
@@ -253,13 +255,13 @@ int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l
                           const char *identifier, const char *model_name)
 {
     char guid[40];
-    fmu_guid(cfg, l->airframe_inputs, guid);
+    fmu_guid(cfg, l->airframe_inputs, l->fmi, guid);
     const char *caps = " canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\""
                        " canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"";
     fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\"", f);
-    xml_attr(f, "modelName", model_name);
-    xml_attr(f, "guid", guid);
-    xml_attr(f, "description",
+    fmu_xml_attr(f, "modelName", model_name);
+    fmu_xml_attr(f, "guid", guid);
+    fmu_xml_attr(f, "description",
              l->landing ? "Main landing gear at touchdown: slip-spin friction of an elliptic "
                           "spot, the wheel's spin-up, shock strut and tyre (shimmy)"
                         : "Main landing gear at touchdown: slip-spin friction of an elliptic "
@@ -267,13 +269,13 @@ int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l
     fputs(" generationTool=\"shimmy " SHIMMY_VERSION_STRING "\" variableNamingConvention=\"structured\"", f);
     fprintf(f, " numberOfEventIndicators=\"%d\">\n", l->nevents);
     fputs("  <ModelExchange", f);
-    xml_attr(f, "modelIdentifier", identifier);
+    fmu_xml_attr(f, "modelIdentifier", identifier);
     fprintf(f, " completedIntegratorStepNotNeeded=\"true\"%s/>\n", caps);
     fputs("  <CoSimulation", f);
-    xml_attr(f, "modelIdentifier", identifier);
+    fmu_xml_attr(f, "modelIdentifier", identifier);
     fprintf(f, " canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\""
                " maxOutputDerivativeOrder=\"0\"%s/>\n", caps);
-    write_units(f, l);
+    fmu_write_units(f, l);
     write_types(f, l);
     fputs("  <LogCategories>\n    <Category name=\"logStatusError\" description=\"errors\"/>\n"
           "    <Category name=\"logEvents\" description=\"spin-up, lift-off, bottoming\"/>\n"

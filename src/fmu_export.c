@@ -1,4 +1,4 @@
-/* The FMU of a configuration (docs/fmu.md): modelDescription.xml, the FMI 2.0 binary built
+/* The FMU of a configuration (docs/fmu.md): modelDescription.xml, the FMU binary built
  * with the library (src/fmu/), the effective configuration and the FMU's settings as
  * resources, a documentation page; zipped (minizip) under a temporary name, synced, renamed. */
 #define _GNU_SOURCE /* dladdr */
@@ -66,6 +66,9 @@ static int valid_identifier(const char *s)
 
 static int options_check(const shimmy_fmu_options *opt, const char **id, shimmy_error *err)
 {
+    int v = opt ? opt->fmi_version : 2;
+    if (v != 0 && v != 2 && v != 3)
+        return shimmy_error_set(err, SHIMMY_EINVAL, "fmu: FMI version %d: expected 2 or 3", v);
     *id = opt && opt->identifier ? opt->identifier : "shimmy_gear";
     if (!valid_identifier(*id))
         return shimmy_error_set(err, SHIMMY_EINVAL,
@@ -77,6 +80,18 @@ static int options_check(const shimmy_fmu_options *opt, const char **id, shimmy_
 
 static int config_text(const shimmy_config *cfg, char **text, size_t *len, shimmy_config *out,
                        shimmy_error *err);
+
+static int fmi_of(const shimmy_fmu_options *opt)
+{
+    return opt && opt->fmi_version == 3 ? 3 : 2;
+}
+
+static int write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l,
+                             const char *id, const char *name)
+{
+    return l->fmi == 3 ? fmu_write_description3(f, cfg, l, id, name)
+                       : fmu_write_description(f, cfg, l, id, name);
+}
 
 int shimmy_fmu_write_description(FILE *out, const shimmy_config *cfg,
                                  const shimmy_fmu_options *opt, shimmy_error *err)
@@ -91,10 +106,10 @@ int shimmy_fmu_write_description(FILE *out, const shimmy_config *cfg,
         rc = config_text(cfg, &ini, &nini, &fcfg, err);
     free(ini);
     if (!rc)
-        rc = fmu_layout_make(&fcfg, opt ? opt->airframe_inputs : 1, &l, err);
+        rc = fmu_layout_make(&fcfg, opt ? opt->airframe_inputs : 1, fmi_of(opt), &l, err);
     if (rc)
         return rc;
-    rc = fmu_write_description(out, &fcfg, &l, id, opt && opt->model_name ? opt->model_name : id);
+    rc = write_description(out, &fcfg, &l, id, opt && opt->model_name ? opt->model_name : id);
     fmu_layout_free(&l);
     return rc ? shimmy_error_set(err, rc, "fmu: modelDescription.xml: write failed") : SHIMMY_OK;
 }
@@ -158,7 +173,7 @@ static int documentation(const fmu_layout *l, const char *id, char **text, size_
             SHIMMY_VERSION_STRING);
     fputs("<p>The gear of shimmy's model (docs/model.md): the wheel's spin-up and the gear's "
           "vibrations under multi-component (slip and spin) dry friction of an elliptic contact "
-          "spot. FMI 2.0 Model Exchange and Co-Simulation (CVODE inside). Forces and torques "
+          "spot. FMI Model Exchange and Co-Simulation (CVODE inside). Forces and torques "
           "on the airframe are those of the outputs <code>attachment.*</code>, aircraft frame "
           "x forward, y left, z up. The configuration is <code>resources/config.ini</code>; "
           "every key of it is a parameter.</p>\n", f);
@@ -265,16 +280,17 @@ int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *opt, c
     shimmy_config fcfg; /* what the resources read back to: the FMU's configuration */
     if ((rc = config_text(cfg, &ini, &nini, &fcfg, err)) != SHIMMY_OK)
         return rc;
-    if ((rc = fmu_layout_make(&fcfg, airframe, &l, err)) != SHIMMY_OK) {
+    if ((rc = fmu_layout_make(&fcfg, airframe, fmi_of(opt), &l, err)) != SHIMMY_OK) {
         free(ini);
         return rc;
     }
     char settings[128];
-    snprintf(settings, sizeof settings, "[fmu]\nairframe = %s\n",
-             l.airframe_inputs ? "inputs" : "internal");
-    snprintf(binpath, sizeof binpath, "binaries/linux64/%s.so", id);
+    snprintf(settings, sizeof settings, "[fmu]\nairframe = %s\nfmi = %d\n",
+             l.airframe_inputs ? "inputs" : "internal", l.fmi);
+    snprintf(binpath, sizeof binpath, "binaries/%s/%s.so",
+             l.fmi == 3 ? "x86_64-linux" : "linux64", id);
     FILE *f = open_memstream(&xml, &nxml);
-    rc = f ? fmu_write_description(f, &fcfg, &l, id, opt && opt->model_name ? opt->model_name : id)
+    rc = f ? write_description(f, &fcfg, &l, id, opt && opt->model_name ? opt->model_name : id)
            : SHIMMY_ENOMEM;
     if (f && fclose(f) != 0)
         rc = SHIMMY_ENOMEM;

@@ -22,6 +22,7 @@ typedef enum {
     FMU_DERIVATIVE,  /* index: entry of the ODE state whose rate it is */
     FMU_COLUMN,      /* index: a time-series column */
     FMU_ATTACHMENT,  /* index: 0 drag, 1 side, 2 vertical, 3 torsion */
+    FMU_EVENT,       /* index: an event indicator (FMI 3.0 lists them as variables) */
     FMU_SPINUP_TIME, /* -1 until spun up */
     FMU_SPUN_UP,
     FMU_LIFTOFFS,
@@ -50,13 +51,15 @@ typedef struct {
     fmu_var *var;
     int n;
     int landing, airframe_inputs;
+    int fmi;         /* 2 or 3: the standard of the FMU (part of its GUID) */
     int nstates, nevents;
     int first_state; /* variable index of the first state; states are consecutive, as are the
                         derivatives after them */
 } fmu_layout;
 
-/* The layout of cfg (checked) with the airframe as inputs or not; free with fmu_layout_free. */
-int fmu_layout_make(const shimmy_config *cfg, int airframe_inputs, fmu_layout *out,
+/* The layout of cfg (checked) with the airframe as inputs or not, for FMI 2 or 3; free with
+ * fmu_layout_free. */
+int fmu_layout_make(const shimmy_config *cfg, int airframe_inputs, int fmi, fmu_layout *out,
                     shimmy_error *err);
 void fmu_layout_free(fmu_layout *layout);
 
@@ -67,13 +70,13 @@ void fmu_layout_free(fmu_layout *layout);
 int fmu_config_text(const shimmy_config *cfg, char **text, size_t *len, unsigned char *used,
                     shimmy_config *out, shimmy_error *err);
 
-/* Index of a variable of a type by value reference, -1 if none. Enumerations share the
- * integers' value references. */
+/* Index of a variable of a type by value reference, -1 if none (value references are unique
+ * over all types). */
 int fmu_layout_find(const fmu_layout *layout, fmu_type type, unsigned vr);
 
 /* The GUID of an FMU of cfg: "{8-4-4-4-12 hex}" from the configuration's fingerprint, the
- * airframe choice and the layout's version. */
-void fmu_guid(const shimmy_config *cfg, int airframe_inputs, char guid[40]);
+ * airframe choice, the standard and the layout's version. */
+void fmu_guid(const shimmy_config *cfg, int airframe_inputs, int fmi, char guid[40]);
 
 /* A unit's SI exponents (kg, m, s, rad) and factor, from the registry's notation ("N m/rad",
  * "kg/m^3", "deg"); 0 if it is not one the FMU knows. */
@@ -83,9 +86,20 @@ typedef struct {
 } fmu_unit;
 int fmu_unit_parse(const char *text, fmu_unit *u);
 
-/* modelDescription.xml of a layout (fmu_description.c). */
+/* modelDescription.xml of a layout for FMI 2.0 (fmu_description.c) or 3.0
+ * (fmu_description3.c). */
 int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l,
                           const char *identifier, const char *model_name);
+int fmu_write_description3(FILE *f, const shimmy_config *cfg, const fmu_layout *l,
+                           const char *identifier, const char *model_name);
+
+/* The pieces both write: XML text and attributes (escaped; NULL value: none), the unit
+ * definitions, the knowns of a dependency list, the velocity state of a position state. */
+void fmu_xml_text(FILE *f, const char *s);
+void fmu_xml_attr(FILE *f, const char *name, const char *value);
+void fmu_write_units(FILE *f, const fmu_layout *l);
+void fmu_write_knowns(FILE *f, const fmu_layout *l, int by_vr);
+int fmu_velocity_of(const fmu_layout *l, const fmu_var *state);
 
 /* The airframe's quantities of a landing model: sprung mass, lift, sink speed. */
 double fmu_airframe_value(const shimmy_config *cfg, int which);

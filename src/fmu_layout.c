@@ -16,13 +16,8 @@
 typedef struct {
     fmu_layout *l;
     int cap;
-    unsigned next_vr[4]; /* Real, Integer (and Enumeration), Boolean, String */
+    unsigned next_vr; /* unique over every type: FMI 3.0 asks it, FMI 2.0 allows it */
 } builder;
-
-static int vr_space(fmu_type t)
-{
-    return t == FMU_ENUMERATION ? 1 : t == FMU_REAL ? 0 : t == FMU_INTEGER ? 1 : t == FMU_BOOLEAN ? 2 : 3;
-}
 
 static fmu_var *add(builder *b, const char *name, fmu_type type, fmu_source src, int index,
                     const char *causality, const char *variability, const char *initial)
@@ -41,7 +36,7 @@ static fmu_var *add(builder *b, const char *name, fmu_type type, fmu_source src,
     v->type = type;
     v->source = src;
     v->index = index;
-    v->vr = b->next_vr[vr_space(type)]++;
+    v->vr = b->next_vr++;
     v->causality = causality;
     v->variability = variability;
     v->initial = initial;
@@ -187,6 +182,17 @@ static int add_outputs(builder *b)
             return 1;
         v->unit = loads[i][1];
         v->description = loads[i][2];
+    }
+    static const char *const events[3][2] = {
+        {"event.spin_up", "event indicator: the slip less its spin-up threshold"},
+        {"event.tyre_contact", "event indicator: the tyre deflection (touching or leaving)"},
+        {"event.bottom_stop", "event indicator: the stroke less s_max"}};
+    for (int i = 0; i < l->nevents; i++) {
+        fmu_var *e = add(b, events[i][0], FMU_REAL, FMU_EVENT, i, "local", "continuous", NULL);
+        if (!e)
+            return 1;
+        e->unit = i ? "m" : "m/s";
+        e->description = events[i][1];
     }
     fmu_var *v = add(b, "spin_up_time", FMU_REAL, FMU_SPINUP_TIME, 0, "output", "discrete", "calculated");
     if (!v)
@@ -441,7 +447,7 @@ static int add_parameters(builder *b, const shimmy_config *cfg, shimmy_error *er
     return rc;
 }
 
-int fmu_layout_make(const shimmy_config *cfg, int airframe_inputs, fmu_layout *out,
+int fmu_layout_make(const shimmy_config *cfg, int airframe_inputs, int fmi, fmu_layout *out,
                     shimmy_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -451,7 +457,8 @@ int fmu_layout_make(const shimmy_config *cfg, int airframe_inputs, fmu_layout *o
     out->landing = cfg->contact.load == SHIMMY_LOAD_LANDING;
     out->airframe_inputs = out->landing && airframe_inputs;
     out->nevents = out->landing ? 3 : 1;
-    builder b = {out, 0, {0, 0, 0, 0}};
+    out->fmi = fmi == 3 ? 3 : 2;
+    builder b = {out, 0, 0};
     fmu_var *t = add(&b, "time", FMU_REAL, FMU_TIME, 0, "independent", "continuous", NULL);
     if (t) {
         t->unit = "s";
@@ -475,19 +482,18 @@ void fmu_layout_free(fmu_layout *layout)
 
 int fmu_layout_find(const fmu_layout *layout, fmu_type type, unsigned vr)
 {
-    int space = vr_space(type);
     for (int i = 0; i < layout->n; i++)
-        if (vr_space(layout->var[i].type) == space && layout->var[i].vr == vr)
+        if (layout->var[i].type == type && layout->var[i].vr == vr)
             return i;
     return -1;
 }
 
-void fmu_guid(const shimmy_config *cfg, int airframe_inputs, char guid[40])
+void fmu_guid(const shimmy_config *cfg, int airframe_inputs, int fmi, char guid[40])
 {
     char extra[64];
     unsigned long long a = shimmy_config_fingerprint(cfg);
-    snprintf(extra, sizeof extra, "layout %d airframe %d %s", FMU_LAYOUT_VERSION,
-             airframe_inputs != 0, SHIMMY_VERSION_STRING);
+    snprintf(extra, sizeof extra, "layout %d airframe %d fmi %d %s", FMU_LAYOUT_VERSION,
+             airframe_inputs != 0, fmi, SHIMMY_VERSION_STRING);
     unsigned long long b = hash_fnv1a64(extra, strlen(extra), a ^ 0x9e3779b97f4a7c15ULL);
     snprintf(guid, 40, "{%08llx-%04llx-%04llx-%04llx-%012llx}", a >> 32, (a >> 16) & 0xffff,
              a & 0xffff, b >> 48, b & 0xffffffffffffULL);

@@ -201,6 +201,7 @@ typedef struct {
     const char *model_name;
     int airframe_inputs;
     const char *binary;
+    int fmi_version;
 } shimmy_fmu_options;
 const char *shimmy_fmu_binary(void);
 int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *options,

@@ -247,10 +247,11 @@ class Config:
         return "Config(%r)" % self.source
 
 
-def export_fmu(config, path, identifier="shimmy_gear", airframe_inputs=True, model_name=None):
-    """Write config's gear as an FMI 2.0 FMU (Model Exchange and Co-Simulation) to path, as
-    `shimmy fmu` does (docs/fmu.md). airframe_inputs: for a landing model, the attachment's
-    vertical motion is an input (else the FMU's own sprung mass)."""
+def export_fmu(config, path, identifier="shimmy_gear", airframe_inputs=True, model_name=None,
+               fmi_version=2):
+    """Write config's gear as an FMI 2.0 (or fmi_version=3: 3.0) FMU, Model Exchange and
+    Co-Simulation, to path, as `shimmy fmu` does (docs/fmu.md). airframe_inputs: for a landing
+    model, the attachment's vertical motion is an input (else the FMU's own sprung mass)."""
     cfg = config if isinstance(config, Config) else Config(config)
     opt = ffi.new("shimmy_fmu_options *")
     ident = ffi.new("char[]", identifier.encode())
@@ -258,6 +259,9 @@ def export_fmu(config, path, identifier="shimmy_gear", airframe_inputs=True, mod
     opt.identifier, opt.model_name = ident, name
     opt.airframe_inputs = 1 if airframe_inputs else 0
     opt.binary = ffi.NULL
+    if fmi_version not in (2, 3):
+        raise ValueError("fmi_version = %r: expected 2 or 3" % (fmi_version,))
+    opt.fmi_version = fmi_version
     err = ffi.new("shimmy_error *")
     check(lib.shimmy_fmu_export(cfg._cfg, opt, os.fsencode(path), err), err)
     return path

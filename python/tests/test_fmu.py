@@ -19,6 +19,14 @@ def test_export_equals_the_cli(cli, tmp_path, examples):
     with zipfile.ZipFile(tmp_path / "py.fmu") as z:
         names = z.namelist()
     assert "binaries/linux64/gear.so" in names and "modelDescription.xml" in names
+    rc, _, err = cli("fmu", cfg, "--fmi", "3", "--out", tmp_path / "cli3.fmu", "--name", "gear")
+    assert rc == 0, err
+    ps.export_fmu(cfg, str(tmp_path / "py3.fmu"), identifier="gear", fmi_version=3)
+    assert (tmp_path / "cli3.fmu").read_bytes() == (tmp_path / "py3.fmu").read_bytes()
+    with zipfile.ZipFile(tmp_path / "py3.fmu") as z:
+        assert "binaries/x86_64-linux/gear.so" in z.namelist()
+    with pytest.raises(ValueError, match="expected 2 or 3"):
+        ps.export_fmu(cfg, str(tmp_path / "bad.fmu"), fmi_version=4)
     with pytest.raises(ps.ShimmyError, match="C identifier"):
         ps.export_fmu(cfg, str(tmp_path / "bad.fmu"), identifier="1gear")
     assert not (tmp_path / "bad.fmu").exists()

@@ -13,15 +13,45 @@
 
 #define FMU_NEED (SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN)
 
+/* An FMI 3.0 instance's message names the FMI 3.0 function an FMI 2.0 one stands for. */
+static void fmi3_names(char *msg, size_t size)
+{
+    static const char *const pairs[][2] = {
+        {"fmi2GetReal", "fmi3GetFloat64"}, {"fmi2SetReal", "fmi3SetFloat64"},
+        {"fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"},
+        {"fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"},
+        {"fmi2SetupExperiment", "fmi3EnterInitializationMode"},
+        {"fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState"}};
+    if (strncmp(msg, "fmi2", 4) != 0)
+        return;
+    for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
+        size_t n = strlen(pairs[i][0]);
+        if (strncmp(msg, pairs[i][0], n) == 0 && (msg[n] == ':' || msg[n] == ' ')) {
+            char rest[2 * SHIMMY_MESSAGE_MAX];
+            snprintf(rest, sizeof rest, "%s", msg + n);
+            snprintf(msg, size, "%s%s", pairs[i][1], rest);
+            return;
+        }
+    }
+    msg[3] = '3';
+    char *u = strstr(msg, "FMUstate"); /* FMI 3.0 writes FMUState */
+    if (u && u - msg < 40)
+        u[3] = 'S';
+}
+
 static void vlog(fmu_instance *c, fmi2Status status, const char *category, const char *fmt,
                  va_list ap)
 {
-    if (!c->cb.logger || (status < fmi2Error && !c->logging))
+    if ((!c->log.cb.logger && !c->log.log3) || (status < fmi2Error && !c->logging))
         return;
     char msg[2 * SHIMMY_MESSAGE_MAX];
     vsnprintf(msg, sizeof msg, fmt, ap);
-    /* the logger formats the message again: its % are the message's own */
-    c->cb.logger(c->cb.componentEnvironment, c->name, status, category, "%s", msg);
+    if (c->log.log3) { /* the FMI 3.0 statuses are FMI 2.0's first five */
+        fmi3_names(msg, sizeof msg);
+        c->log.log3(c->log.env3, (fmi3Status)status, category, msg);
+    } else { /* the logger formats the message again: its % are the message's own */
+        c->log.cb.logger(c->log.cb.componentEnvironment, c->name, status, category, "%s", msg);
+    }
 }
 
 void fmu_log(fmu_instance *c, fmi2Status status, const char *category, const char *fmt, ...)
@@ -77,15 +107,19 @@ fmu_instance *fmu_enter(fmi2Component comp, const char *fn, int allowed)
 
 /* ============================================================================ resources */
 
+typedef struct {
+    int airframe, fmi;
+} settings;
+
 static int settings_handler(void *user, const char *section, const char *name, const char *value)
 {
-    int *airframe = user;
-    if (strcmp(section, "fmu") != 0 || strcmp(name, "airframe") != 0)
+    settings *st = user;
+    if (strcmp(section, "fmu") != 0)
         return 0;
-    if (!strcmp(value, "inputs"))
-        *airframe = 1;
-    else if (!strcmp(value, "internal"))
-        *airframe = 0;
+    if (!strcmp(name, "airframe") && (!strcmp(value, "inputs") || !strcmp(value, "internal")))
+        st->airframe = !strcmp(value, "inputs");
+    else if (!strcmp(name, "fmi") && (!strcmp(value, "2") || !strcmp(value, "3")))
+        st->fmi = value[0] - '0';
     else
         return 0;
     return 1;
@@ -122,39 +156,41 @@ static int resource_dir(const char *uri, char *dir, size_t size)
     return *p == 0;
 }
 
-/* The configuration and the settings of the resources; the GUID they make. */
-static int load_resources(fmu_instance *c, const char *uri, int *airframe, shimmy_error *err)
+/* The configuration and the settings of the resources directory. */
+static int load_resources(fmu_instance *c, const char *dir, settings *st, shimmy_error *err)
 {
-    char dir[4096], path[4200];
-    if (!uri || !resource_dir(uri, dir, sizeof dir))
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "fmuResourceLocation '%s': expected a file URI of the FMU's "
-                                "resources directory",
-                                uri ? uri : "(null)");
+    char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, FMU_RESOURCE_SETTINGS);
-    *airframe = -1;
-    int line = ini_parse(path, settings_handler, airframe);
+    st->airframe = -1;
+    st->fmi = 2;
+    int line = ini_parse(path, settings_handler, st);
     if (line == -1)
         return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot open it: expected the FMU's "
-                                "resources there (fmuResourceLocation '%s')", path, uri);
-    if (line != 0 || *airframe < 0)
+                                "resources there", path);
+    if (line != 0 || st->airframe < 0)
         return shimmy_error_set(err, SHIMMY_EIO,
-                                "%s: expected [fmu] airframe = inputs | internal (line %d)",
+                                "%s: expected [fmu] airframe = inputs | internal, fmi = 2 | 3 "
+                                "(line %d)",
                                 path, line);
     snprintf(path, sizeof path, "%s/%s", dir, FMU_RESOURCE_CONFIG);
     return shimmy_config_load(path, FMU_NEED, &c->cfg, err);
 }
 
-/* A fresh instance's configuration, layout and start values from the resources. */
-static int instance_load(fmu_instance *c, const char *uri, shimmy_error *err)
+/* A fresh instance's configuration, layout, GUID and start values from its resources (a
+ * directory) for the standard of the caller (`fmi`, 2 or 3), which must be the FMU's. */
+static int instance_load(fmu_instance *c, int fmi, shimmy_error *err)
 {
-    int airframe = 1;
-    int rc = load_resources(c, uri, &airframe, err);
+    settings st;
+    int rc = load_resources(c, c->resources, &st, err);
+    if (!rc && st.fmi != fmi)
+        rc = shimmy_error_set(err, SHIMMY_EINVAL,
+                              "an FMI %d.0 FMU instantiated through the FMI %d.0 functions", st.fmi,
+                              fmi);
     if (!rc)
-        rc = fmu_layout_make(&c->cfg, airframe, &c->layout, err);
+        rc = fmu_layout_make(&c->cfg, st.airframe, st.fmi, &c->layout, err);
     if (rc)
         return rc;
-    fmu_guid(&c->cfg, c->layout.airframe_inputs, c->guid);
+    fmu_guid(&c->cfg, c->layout.airframe_inputs, c->layout.fmi, c->guid);
     c->start = calloc((size_t)c->layout.nstates + 1, sizeof *c->start);
     c->start_set = calloc((size_t)c->layout.nstates + 1, 1);
     if (!c->start || !c->start_set)
@@ -199,6 +235,45 @@ FMI2_EXPORT const char *fmi2GetVersion(void)
     return SHIMMY_FMI2_VERSION;
 }
 
+fmu_instance *fmu_make(const char *name, int cosim, const char *token, const char *dir,
+                       int fmi, const fmu_logger *log, int logging)
+{
+    fmu_instance *c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->log = *log;
+    c->name = strdup(name && *name ? name : "shimmy");
+    c->resources = dir ? strdup(dir) : NULL;
+    c->logging = logging;
+    c->state = ST_INSTANTIATED;
+    shimmy_error err = {0};
+    const char *why = NULL;
+    if (!c->name || !c->resources)
+        why = dir ? "out of memory" : "the resources: expected their location";
+    else if (!name || !*name)
+        why = "instanceName: expected a non-empty name";
+    else if (instance_load(c, fmi, &err) != SHIMMY_OK)
+        why = err.message;
+    else if (!token || strcmp(token, c->guid) != 0)
+        why = fmi == 3 ? "instantiationToken does not match this FMU's resources: expected the "
+                         "one of its modelDescription.xml"
+                       : "fmuGUID does not match this FMU's resources: expected the GUID of its "
+                         "modelDescription.xml";
+    if (why) {
+        c->logging = 1;
+        fmu_log(c, fmi2Error, "logStatusError", "fmi%dInstantiate: %s", fmi, why);
+        instance_release(c);
+        free(c->name);
+        free(c->resources);
+        free(c);
+        return NULL;
+    }
+    c->type = cosim ? fmi2CoSimulation : fmi2ModelExchange;
+    c->fmi = fmi;
+    c->t_stop = INFINITY;
+    return c;
+}
+
 FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
                                           fmi2String resources,
                                           const fmi2CallbackFunctions *functions,
@@ -207,39 +282,23 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     (void)visible;
     if (!functions || !functions->logger)
         return NULL; /* nobody to tell */
-    fmu_instance *c = calloc(1, sizeof *c);
-    if (!c)
-        return NULL;
-    c->cb = *functions;
-    c->name = strdup(name && *name ? name : "shimmy");
-    c->resources = resources ? strdup(resources) : NULL;
-    c->logging = logging != fmi2False;
-    c->state = ST_INSTANTIATED;
-    shimmy_error err = {0};
-    const char *why = NULL;
-    if (!c->name || (resources && !c->resources))
-        why = "out of memory";
-    else if (!name || !*name)
-        why = "instanceName: expected a non-empty name";
-    else if (type != fmi2ModelExchange && type != fmi2CoSimulation)
-        why = "fmuType: expected fmi2ModelExchange or fmi2CoSimulation";
-    else if (instance_load(c, resources, &err) != SHIMMY_OK)
-        why = err.message;
-    else if (!guid || strcmp(guid, c->guid) != 0)
-        why = "fmuGUID does not match this FMU's resources: expected the GUID of its "
-              "modelDescription.xml";
-    if (why) {
-        functions->logger(functions->componentEnvironment, c->name ? c->name : "shimmy",
-                          fmi2Error, "logStatusError", "fmi2Instantiate: %s", why);
-        instance_release(c);
-        free(c->name);
-        free(c->resources);
-        free(c);
+    const char *n = name && *name ? name : "shimmy";
+    char dir[4096];
+    if (type != fmi2ModelExchange && type != fmi2CoSimulation) {
+        functions->logger(functions->componentEnvironment, n, fmi2Error, "logStatusError",
+                          "fmi2Instantiate: fmuType: expected fmi2ModelExchange or "
+                          "fmi2CoSimulation");
         return NULL;
     }
-    c->type = type;
-    c->t_stop = INFINITY;
-    return c;
+    if (!resources || !resource_dir(resources, dir, sizeof dir)) {
+        functions->logger(functions->componentEnvironment, n, fmi2Error, "logStatusError",
+                          "fmi2Instantiate: fmuResourceLocation '%s': expected a file URI of "
+                          "the FMU's resources directory",
+                          resources ? resources : "(null)");
+        return NULL;
+    }
+    fmu_logger log = {*functions, NULL, NULL};
+    return fmu_make(name, type == fmi2CoSimulation, guid, dir, 2, &log, logging != fmi2False);
 }
 
 FMI2_EXPORT void fmi2FreeInstance(fmi2Component comp)
@@ -403,7 +462,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp)
     c->t_stop = INFINITY;
     c->stop_defined = c->tol_defined = 0;
     c->restored = 0;
-    if (instance_load(c, c->resources, &err) != SHIMMY_OK)
+    if (instance_load(c, c->fmi, &err) != SHIMMY_OK)
         return fmu_fail(c, "fmi2Reset", &err, 1);
     c->state = ST_INSTANTIATED;
     return fmi2OK;

@@ -13,16 +13,23 @@ static const char *const type_names[] = {"Real", "Integer", "Boolean", "String",
 
 /* What one call computes at most once: the columns, the rates, the ODE state. */
 typedef struct {
-    int have_row, have_rates, have_x;
-    double row[SHIMMY_NCOL], rates[32], x[32];
+    int have_row, have_rates, have_x, have_events;
+    double row[SHIMMY_NCOL], rates[32], x[32], events[4];
 } view_cache;
 
 /* The variable of a value reference of a type (Enumerations answer to Integer calls). */
+/* The variable of a value reference for a call of a type: its own type, or an Enumeration
+ * for FMI 2.0's Integer calls (FMI 3.0 has them by Int64 calls, given FMU_ENUMERATION). */
 static const fmu_var *lookup(fmu_instance *c, const char *fn, fmu_type type, fmi2ValueReference vr)
 {
     int i = fmu_layout_find(&c->layout, type, vr);
+    if (i < 0 && type == FMU_INTEGER && c->fmi == 2)
+        i = fmu_layout_find(&c->layout, FMU_ENUMERATION, vr);
     if (i < 0) {
-        fmu_error(c, "%s: value reference %u: no %s variable has it", fn, vr, type_names[type]);
+        static const char *const fmi3_names[] = {"Float64", "Int32", "Boolean", "String",
+                                                 "Enumeration (Int64)"};
+        fmu_error(c, "%s: value reference %u: no %s variable has it", fn, vr,
+                  c->fmi == 3 ? fmi3_names[type] : type_names[type]);
         return NULL;
     }
     return &c->layout.var[i];
@@ -31,7 +38,7 @@ static const fmu_var *lookup(fmu_instance *c, const char *fn, fmu_type type, fmi
 static int needs_view(const fmu_var *v)
 {
     return v->source == FMU_STATE || v->source == FMU_DERIVATIVE || v->source == FMU_COLUMN ||
-           v->source == FMU_ATTACHMENT || v->source == FMU_SPINUP_TIME ||
+           v->source == FMU_ATTACHMENT || v->source == FMU_SPINUP_TIME || v->source == FMU_EVENT ||
            v->source == FMU_SPUN_UP || v->source == FMU_LIFTOFFS || v->source == FMU_BOTTOMINGS;
 }
 
@@ -59,6 +66,12 @@ static int view_value(fmu_instance *c, const fmu_var *v, view_cache *vc, double 
         return SHIMMY_OK;
     case FMU_COLUMN:
         *out = vc->row[v->index];
+        return SHIMMY_OK;
+    case FMU_EVENT:
+        if (!vc->have_events && shimmy_sim_event_indicators(sim, vc->events, err) != SHIMMY_OK)
+            return err->status;
+        vc->have_events = 1;
+        *out = vc->events[v->index];
         return SHIMMY_OK;
     case FMU_ATTACHMENT: {
         const int cols[4] = {SHIMMY_COL_AXLE_DRAG, SHIMMY_COL_AXLE_SIDE,
@@ -119,7 +132,7 @@ static int value_of(fmu_instance *c, const fmu_var *v, view_cache *vc, double *o
 }
 
 /* Get n numbers of a type. */
-static fmi2Status get_numbers(fmi2Component comp, const char *fn, fmu_type type,
+fmi2Status fmu_get_numbers(fmi2Component comp, const char *fn, fmu_type type,
                               const fmi2ValueReference vr[], size_t n, double *out)
 {
     fmu_instance *c = fmu_enter(comp, fn, ALL_BUT_ERROR);
@@ -138,8 +151,6 @@ static fmi2Status get_numbers(fmi2Component comp, const char *fn, fmu_type type,
     shimmy_error err = {0};
     for (size_t i = 0; i < n; i++) {
         const fmu_var *v = lookup(c, fn, type, vr[i]);
-        if (!v && type == FMU_INTEGER)
-            v = lookup(c, fn, FMU_ENUMERATION, vr[i]);
         if (!v)
             return fmi2Error;
         if (c->state == ST_INSTANTIATED && needs_view(v) && v->source != FMU_STATE)
@@ -154,7 +165,7 @@ static fmi2Status get_numbers(fmi2Component comp, const char *fn, fmu_type type,
 FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                    fmi2Real value[])
 {
-    return get_numbers(c, "fmi2GetReal", FMU_REAL, vr, n, value);
+    return fmu_get_numbers(c, "fmi2GetReal", FMU_REAL, vr, n, value);
 }
 
 /* Integers and Booleans (both int) through a buffer of doubles, a chunk at a time. */
@@ -165,10 +176,10 @@ static fmi2Status get_ints(fmi2Component c, const char *fn, fmu_type type,
 {
     double buf[CHUNK];
     if (n == 0)
-        return get_numbers(c, fn, type, vr, 0, NULL);
+        return fmu_get_numbers(c, fn, type, vr, 0, NULL);
     for (size_t i = 0; i < n; i += CHUNK) {
         size_t m = n - i < CHUNK ? n - i : CHUNK;
-        fmi2Status st = get_numbers(c, fn, type, vr ? vr + i : NULL, m, value ? buf : NULL);
+        fmi2Status st = fmu_get_numbers(c, fn, type, vr ? vr + i : NULL, m, value ? buf : NULL);
         if (st != fmi2OK)
             return st;
         for (size_t k = 0; k < m; k++)
@@ -274,7 +285,7 @@ static fmi2Status set_one(fmu_instance *c, const char *fn, const fmu_var *v, dou
     return fmi2OK;
 }
 
-static fmi2Status set_numbers(fmi2Component comp, const char *fn, fmu_type type,
+fmi2Status fmu_set_numbers(fmi2Component comp, const char *fn, fmu_type type,
                               const fmi2ValueReference vr[], size_t n, const double *value)
 {
     fmu_instance *c = fmu_enter(comp, fn, ALL_BUT_ERROR & ~ST_TERMINATED);
@@ -285,8 +296,6 @@ static fmi2Status set_numbers(fmi2Component comp, const char *fn, fmu_type type,
     int inputs = 0;
     for (size_t i = 0; i < n; i++) {
         const fmu_var *v = lookup(c, fn, type, vr[i]);
-        if (!v && type == FMU_INTEGER)
-            v = lookup(c, fn, FMU_ENUMERATION, vr[i]);
         if (!v || set_one(c, fn, v, value[i], &inputs) != fmi2OK)
             return fmi2Error;
     }
@@ -300,7 +309,7 @@ static fmi2Status set_numbers(fmi2Component comp, const char *fn, fmu_type type,
 FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                    const fmi2Real value[])
 {
-    return set_numbers(c, "fmi2SetReal", FMU_REAL, vr, n, value);
+    return fmu_set_numbers(c, "fmi2SetReal", FMU_REAL, vr, n, value);
 }
 
 static fmi2Status set_ints(fmi2Component c, const char *fn, fmu_type type,
@@ -308,12 +317,12 @@ static fmi2Status set_ints(fmi2Component c, const char *fn, fmu_type type,
 {
     double buf[CHUNK];
     if (n == 0)
-        return set_numbers(c, fn, type, vr, 0, NULL);
+        return fmu_set_numbers(c, fn, type, vr, 0, NULL);
     for (size_t i = 0; i < n; i += CHUNK) {
         size_t m = n - i < CHUNK ? n - i : CHUNK;
         for (size_t k = 0; value && k < m; k++)
             buf[k] = type == FMU_BOOLEAN ? value[i + k] != fmi2False : value[i + k];
-        fmi2Status st = set_numbers(c, fn, type, vr ? vr + i : NULL, m, value ? buf : NULL);
+        fmi2Status st = fmu_set_numbers(c, fn, type, vr ? vr + i : NULL, m, value ? buf : NULL);
         if (st != fmi2OK)
             return st;
     }

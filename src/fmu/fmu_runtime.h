@@ -6,6 +6,7 @@
 #define SHIMMY_FMU_RUNTIME_H
 
 #include "fmu/fmi2.h"
+#include "fmu/fmi3.h"
 #include "fmu_internal.h"
 
 #define FMI2_EXPORT __attribute__((visibility("default")))
@@ -57,6 +58,83 @@ FMI2_EXPORT fmi2GetIntegerStatusTYPE fmi2GetIntegerStatus;
 FMI2_EXPORT fmi2GetBooleanStatusTYPE fmi2GetBooleanStatus;
 FMI2_EXPORT fmi2GetStringStatusTYPE fmi2GetStringStatus;
 
+/* And every FMI 3.0 function. */
+FMI2_EXPORT fmi3GetVersionTYPE fmi3GetVersion;
+FMI2_EXPORT fmi3SetDebugLoggingTYPE fmi3SetDebugLogging;
+FMI2_EXPORT fmi3InstantiateModelExchangeTYPE fmi3InstantiateModelExchange;
+FMI2_EXPORT fmi3InstantiateCoSimulationTYPE fmi3InstantiateCoSimulation;
+FMI2_EXPORT fmi3InstantiateScheduledExecutionTYPE fmi3InstantiateScheduledExecution;
+FMI2_EXPORT fmi3FreeInstanceTYPE fmi3FreeInstance;
+FMI2_EXPORT fmi3EnterInitializationModeTYPE fmi3EnterInitializationMode;
+FMI2_EXPORT fmi3ExitInitializationModeTYPE fmi3ExitInitializationMode;
+FMI2_EXPORT fmi3EnterEventModeTYPE fmi3EnterEventMode;
+FMI2_EXPORT fmi3TerminateTYPE fmi3Terminate;
+FMI2_EXPORT fmi3ResetTYPE fmi3Reset;
+FMI2_EXPORT fmi3GetFloat32TYPE fmi3GetFloat32;
+FMI2_EXPORT fmi3GetFloat64TYPE fmi3GetFloat64;
+FMI2_EXPORT fmi3GetInt8TYPE fmi3GetInt8;
+FMI2_EXPORT fmi3GetUInt8TYPE fmi3GetUInt8;
+FMI2_EXPORT fmi3GetInt16TYPE fmi3GetInt16;
+FMI2_EXPORT fmi3GetUInt16TYPE fmi3GetUInt16;
+FMI2_EXPORT fmi3GetInt32TYPE fmi3GetInt32;
+FMI2_EXPORT fmi3GetUInt32TYPE fmi3GetUInt32;
+FMI2_EXPORT fmi3GetInt64TYPE fmi3GetInt64;
+FMI2_EXPORT fmi3GetUInt64TYPE fmi3GetUInt64;
+FMI2_EXPORT fmi3GetBooleanTYPE fmi3GetBoolean;
+FMI2_EXPORT fmi3GetStringTYPE fmi3GetString;
+FMI2_EXPORT fmi3GetBinaryTYPE fmi3GetBinary;
+FMI2_EXPORT fmi3GetClockTYPE fmi3GetClock;
+FMI2_EXPORT fmi3SetFloat32TYPE fmi3SetFloat32;
+FMI2_EXPORT fmi3SetFloat64TYPE fmi3SetFloat64;
+FMI2_EXPORT fmi3SetInt8TYPE fmi3SetInt8;
+FMI2_EXPORT fmi3SetUInt8TYPE fmi3SetUInt8;
+FMI2_EXPORT fmi3SetInt16TYPE fmi3SetInt16;
+FMI2_EXPORT fmi3SetUInt16TYPE fmi3SetUInt16;
+FMI2_EXPORT fmi3SetInt32TYPE fmi3SetInt32;
+FMI2_EXPORT fmi3SetUInt32TYPE fmi3SetUInt32;
+FMI2_EXPORT fmi3SetInt64TYPE fmi3SetInt64;
+FMI2_EXPORT fmi3SetUInt64TYPE fmi3SetUInt64;
+FMI2_EXPORT fmi3SetBooleanTYPE fmi3SetBoolean;
+FMI2_EXPORT fmi3SetStringTYPE fmi3SetString;
+FMI2_EXPORT fmi3SetBinaryTYPE fmi3SetBinary;
+FMI2_EXPORT fmi3SetClockTYPE fmi3SetClock;
+FMI2_EXPORT fmi3GetNumberOfVariableDependenciesTYPE fmi3GetNumberOfVariableDependencies;
+FMI2_EXPORT fmi3GetVariableDependenciesTYPE fmi3GetVariableDependencies;
+FMI2_EXPORT fmi3GetFMUStateTYPE fmi3GetFMUState;
+FMI2_EXPORT fmi3SetFMUStateTYPE fmi3SetFMUState;
+FMI2_EXPORT fmi3FreeFMUStateTYPE fmi3FreeFMUState;
+FMI2_EXPORT fmi3SerializedFMUStateSizeTYPE fmi3SerializedFMUStateSize;
+FMI2_EXPORT fmi3SerializeFMUStateTYPE fmi3SerializeFMUState;
+FMI2_EXPORT fmi3DeserializeFMUStateTYPE fmi3DeserializeFMUState;
+FMI2_EXPORT fmi3GetDirectionalDerivativeTYPE fmi3GetDirectionalDerivative;
+FMI2_EXPORT fmi3GetAdjointDerivativeTYPE fmi3GetAdjointDerivative;
+FMI2_EXPORT fmi3EnterConfigurationModeTYPE fmi3EnterConfigurationMode;
+FMI2_EXPORT fmi3ExitConfigurationModeTYPE fmi3ExitConfigurationMode;
+FMI2_EXPORT fmi3GetIntervalDecimalTYPE fmi3GetIntervalDecimal;
+FMI2_EXPORT fmi3GetIntervalFractionTYPE fmi3GetIntervalFraction;
+FMI2_EXPORT fmi3GetShiftDecimalTYPE fmi3GetShiftDecimal;
+FMI2_EXPORT fmi3GetShiftFractionTYPE fmi3GetShiftFraction;
+FMI2_EXPORT fmi3SetIntervalDecimalTYPE fmi3SetIntervalDecimal;
+FMI2_EXPORT fmi3SetIntervalFractionTYPE fmi3SetIntervalFraction;
+FMI2_EXPORT fmi3SetShiftDecimalTYPE fmi3SetShiftDecimal;
+FMI2_EXPORT fmi3SetShiftFractionTYPE fmi3SetShiftFraction;
+FMI2_EXPORT fmi3EvaluateDiscreteStatesTYPE fmi3EvaluateDiscreteStates;
+FMI2_EXPORT fmi3UpdateDiscreteStatesTYPE fmi3UpdateDiscreteStates;
+FMI2_EXPORT fmi3EnterContinuousTimeModeTYPE fmi3EnterContinuousTimeMode;
+FMI2_EXPORT fmi3CompletedIntegratorStepTYPE fmi3CompletedIntegratorStep;
+FMI2_EXPORT fmi3SetTimeTYPE fmi3SetTime;
+FMI2_EXPORT fmi3SetContinuousStatesTYPE fmi3SetContinuousStates;
+FMI2_EXPORT fmi3GetContinuousStateDerivativesTYPE fmi3GetContinuousStateDerivatives;
+FMI2_EXPORT fmi3GetEventIndicatorsTYPE fmi3GetEventIndicators;
+FMI2_EXPORT fmi3GetContinuousStatesTYPE fmi3GetContinuousStates;
+FMI2_EXPORT fmi3GetNominalsOfContinuousStatesTYPE fmi3GetNominalsOfContinuousStates;
+FMI2_EXPORT fmi3GetNumberOfEventIndicatorsTYPE fmi3GetNumberOfEventIndicators;
+FMI2_EXPORT fmi3GetNumberOfContinuousStatesTYPE fmi3GetNumberOfContinuousStates;
+FMI2_EXPORT fmi3EnterStepModeTYPE fmi3EnterStepMode;
+FMI2_EXPORT fmi3GetOutputDerivativesTYPE fmi3GetOutputDerivatives;
+FMI2_EXPORT fmi3DoStepTYPE fmi3DoStep;
+FMI2_EXPORT fmi3ActivateModelPartitionTYPE fmi3ActivateModelPartition;
+
 /* The states of the standard's state machines, as bits so that a function names those it is
  * allowed in. */
 enum {
@@ -70,10 +148,18 @@ enum {
     ST_ANY = 0x7f
 };
 
+/* Where messages go: an FMI 2.0 logger, or an FMI 3.0 one (log3 not NULL). */
 typedef struct {
-    char *name, *resources; /* the instance's name, the resources' URI */
-    fmi2Type type;
     fmi2CallbackFunctions cb;
+    fmi3LogMessageCallback log3;
+    fmi3InstanceEnvironment env3;
+} fmu_logger;
+
+typedef struct {
+    char *name, *resources; /* the instance's name, the resources' directory */
+    fmi2Type type;          /* Model Exchange or Co-Simulation, of either standard */
+    int fmi;                /* the standard: 2 or 3 */
+    fmu_logger log;
     int logging, log_calls;
     int state;
     char guid[40];
@@ -95,6 +181,11 @@ typedef struct {
     int nstrings;
 } fmu_instance;
 
+/* A new instance of the FMU whose resources are in dir, for the standard fmi (2 or 3); NULL
+ * (logged) if the resources, the standard or the token are not this FMU's. */
+fmu_instance *fmu_make(const char *name, int cosim, const char *token, const char *dir,
+                       int fmi, const fmu_logger *log, int logging);
+
 /* Log through the importer's logger (errors always, the rest when logging is on). */
 void fmu_log(fmu_instance *c, fmi2Status status, const char *category, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
@@ -112,6 +203,13 @@ fmi2Status fmu_ready(fmu_instance *c);
 /* A shimmy error as the FMU's: logged, fmi2Error; the instance to the error state if
  * `fatal` (a failed integration). */
 fmi2Status fmu_fail(fmu_instance *c, const char *fn, const shimmy_error *err, int fatal);
+
+/* Get or set n numbers of variables of a type (an Enumeration's values are its items'),
+ * checked and logged as fn; Booleans 0 or 1. */
+fmi2Status fmu_get_numbers(fmi2Component comp, const char *fn, fmu_type type,
+                           const fmi2ValueReference vr[], size_t n, double *out);
+fmi2Status fmu_set_numbers(fmi2Component comp, const char *fn, fmu_type type,
+                           const fmi2ValueReference vr[], size_t n, const double *value);
 
 /* The simulation at the start: time, the states' start values, the inputs. */
 fmi2Status fmu_restart(fmu_instance *c);
