@@ -150,11 +150,11 @@ int shimmy_sim_set_view(shimmy_sim *sim, double t, const double *x, shimmy_error
         return refuse_failed(sim, err);
     int idx[NSIM_MAX], n = ode_map(sim, idx);
     if (!isfinite(t))
-        return shimmy_error_set(err, SHIMMY_EINVAL, "view: time %g: expected a finite time", t);
+        return shimmy_error_set(err, SHIMMY_EINVAL, "time %g: expected a finite time", t);
     for (int i = 0; i < n; i++)
         if (!isfinite(x[i]))
             return shimmy_error_set(err, SHIMMY_EINVAL,
-                                    "view: %s = %g: expected finite values", ode_names[idx[i]],
+                                    "state %s = %g: expected a finite value", ode_names[idx[i]],
                                     x[i]);
     sim->now.t = t;
     for (int i = 0; i < n; i++)

@@ -25,9 +25,9 @@ FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h,
     if (!c)
         return fmi2Error;
     double now = shimmy_sim_time(c->sim);
-    if (!(h >= 0) || !isfinite(h) || !isfinite(t))
+    if (!(h > 0) || !isfinite(h) || !isfinite(t))
         return fmu_error(c, "fmi2DoStep: communication step %g at %g: expected a finite step "
-                            ">= 0",
+                            "> 0",
                          h, t);
     if (fabs(t - now) > 1e-9 * fmax(1.0, fabs(now)))
         return fmu_error(c, "fmi2DoStep: communication point %.17g: expected the FMU's time "

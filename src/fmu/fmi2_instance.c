@@ -13,30 +13,51 @@
 
 #define FMU_NEED (SHIMMY_NEED_CONTACT | SHIMMY_NEED_GEAR | SHIMMY_NEED_RUN)
 
-/* An FMI 3.0 instance's message names the FMI 3.0 function an FMI 2.0 one stands for. */
+/* An FMI 3.0 instance's message names the FMI 3.0 functions that the FMI 2.0 ones it names
+ * stand for. */
 static void fmi3_names(char *msg, size_t size)
 {
     static const char *const pairs[][2] = {
-        {"fmi2GetReal", "fmi3GetFloat64"}, {"fmi2SetReal", "fmi3SetFloat64"},
+        {"fmi2GetReal", "fmi3GetFloat64"},
+        {"fmi2SetReal", "fmi3SetFloat64"},
+        {"fmi2GetInteger", "fmi3GetInt32"},
+        {"fmi2SetInteger", "fmi3SetInt32"},
         {"fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"},
         {"fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"},
         {"fmi2SetupExperiment", "fmi3EnterInitializationMode"},
-        {"fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState"}};
-    if (strncmp(msg, "fmi2", 4) != 0)
-        return;
-    for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
-        size_t n = strlen(pairs[i][0]);
-        if (strncmp(msg, pairs[i][0], n) == 0 && (msg[n] == ':' || msg[n] == ' ')) {
-            char rest[2 * SHIMMY_MESSAGE_MAX];
-            snprintf(rest, sizeof rest, "%s", msg + n);
-            snprintf(msg, size, "%s%s", pairs[i][1], rest);
-            return;
+        {"fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState"},
+        {"fmi2GetFMUstate", "fmi3GetFMUState"},
+        {"fmi2SetFMUstate", "fmi3SetFMUState"},
+        {"fmi2FreeFMUstate", "fmi3FreeFMUState"},
+        {"fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize"},
+        {"fmi2SerializeFMUstate", "fmi3SerializeFMUState"},
+        {"fmi2fmu", "fmi3fmu"}};
+    char out[2 * SHIMMY_MESSAGE_MAX];
+    size_t n = 0;
+    for (const char *p = msg; *p && n + 1 < sizeof out;) {
+        size_t len = 0;
+        const char *with = NULL;
+        if (strncmp(p, "fmi2", 4) == 0 && (p == msg || !isalnum((unsigned char)p[-1]))) {
+            while (isalnum((unsigned char)p[len]))
+                len++;
+            for (size_t i = 0; i < sizeof pairs / sizeof pairs[0] && !with; i++)
+                if (strlen(pairs[i][0]) == len && strncmp(p, pairs[i][0], len) == 0)
+                    with = pairs[i][1];
         }
+        if (with) {
+            n += (size_t)snprintf(out + n, sizeof out - n, "%s", with);
+            p += len;
+        } else if (len) { /* fmi2X is fmi3X */
+            n += (size_t)snprintf(out + n, sizeof out - n, "fmi3%.*s", (int)len - 4, p + 4);
+            p += len;
+        } else {
+            out[n++] = *p++;
+        }
+        if (n >= sizeof out)
+            n = sizeof out - 1;
     }
-    msg[3] = '3';
-    char *u = strstr(msg, "FMUstate"); /* FMI 3.0 writes FMUState */
-    if (u && u - msg < 40)
-        u[3] = 'S';
+    out[n] = 0;
+    snprintf(msg, size, "%s", out);
 }
 
 static void vlog(fmu_instance *c, fmi2Status status, const char *category, const char *fmt,
@@ -78,14 +99,14 @@ fmi2Status fmu_fail(fmu_instance *c, const char *fn, const shimmy_error *err, in
     return fmu_error(c, "%s: %s", fn, err->message);
 }
 
-static const char *state_name(int st)
+static const char *state_name(int st, int fmi)
 {
     switch (st) {
     case ST_INSTANTIATED: return "instantiated";
     case ST_INIT: return "initialization mode";
     case ST_EVENT: return "event mode";
     case ST_CONTINUOUS: return "continuous-time mode";
-    case ST_STEP: return "step complete";
+    case ST_STEP: return fmi == 3 ? "step mode" : "step complete";
     case ST_TERMINATED: return "terminated";
     default: return "error";
     }
@@ -97,7 +118,7 @@ fmu_instance *fmu_enter(fmi2Component comp, const char *fn, int allowed)
     if (!c)
         return NULL;
     if (!(c->state & allowed)) {
-        fmu_error(c, "%s: not allowed in %s", fn, state_name(c->state));
+        fmu_error(c, "%s: not allowed in %s", fn, state_name(c->state, c->fmi));
         return NULL;
     }
     if (c->log_calls)
@@ -242,14 +263,19 @@ fmu_instance *fmu_make(const char *name, int cosim, const char *token, const cha
     if (!c)
         return NULL;
     c->log = *log;
+    c->fmi = fmi;
     c->name = strdup(name && *name ? name : "shimmy");
     c->resources = dir ? strdup(dir) : NULL;
+    for (size_t n = c->resources ? strlen(c->resources) : 0; n > 1 && c->resources[n - 1] == '/';)
+        c->resources[--n] = 0;
     c->logging = logging;
     c->state = ST_INSTANTIATED;
     shimmy_error err = {0};
     const char *why = NULL;
     if (!c->name || !c->resources)
         why = dir ? "out of memory" : "the resources: expected their location";
+    else if (fmi == 3 && strncmp(dir, "file:", 5) == 0)
+        why = "resourcePath: expected a native directory path (FMI 3.0), not a URI";
     else if (!name || !*name)
         why = "instanceName: expected a non-empty name";
     else if (instance_load(c, fmi, &err) != SHIMMY_OK)
@@ -269,7 +295,6 @@ fmu_instance *fmu_make(const char *name, int cosim, const char *token, const cha
         return NULL;
     }
     c->type = cosim ? fmi2CoSimulation : fmi2ModelExchange;
-    c->fmi = fmi;
     c->t_stop = INFINITY;
     return c;
 }
@@ -437,6 +462,7 @@ FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
     if (fmu_ready(c) != fmi2OK)
         return fmi2Error;
     c->state = c->type == fmi2ModelExchange ? ST_EVENT : ST_STEP;
+    c->t_event = shimmy_sim_time(c->sim);
     return fmi2OK;
 }
 
@@ -462,6 +488,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp)
     c->t_stop = INFINITY;
     c->stop_defined = c->tol_defined = 0;
     c->restored = 0;
+    c->t_event = 0.0;
     if (instance_load(c, c->fmi, &err) != SHIMMY_OK)
         return fmu_fail(c, "fmi2Reset", &err, 1);
     c->state = ST_INSTANTIATED;

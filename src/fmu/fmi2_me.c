@@ -33,6 +33,7 @@ FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component comp)
     if (!c)
         return fmi2Error;
     c->state = ST_EVENT;
+    c->t_event = shimmy_sim_time(c->sim); /* the importer cannot go back before it */
     return fmi2OK;
 }
 
@@ -85,6 +86,10 @@ FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real t)
     fmu_instance *c = enter_me(comp, "fmi2SetTime", ST_EVENT | ST_CONTINUOUS);
     if (!c)
         return fmi2Error;
+    if (!(t >= c->t_event))
+        return fmu_error(c, "fmi2SetTime: t = %.17g s: expected a time not before the last "
+                            "event's, %.17g s",
+                         t, c->t_event);
     double x[32];
     shimmy_error err = {0};
     shimmy_sim_ode_state(c->sim, x);

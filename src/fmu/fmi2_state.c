@@ -97,7 +97,7 @@ FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state)
         return fmi2Error;
     const char *blob = state;
     if (!blob || !blob_valid(c, blob, ((const state_head *)(const void *)blob)->size))
-        return fmu_error(c, "fmi2SetFMUstate: not a state of this FMU (its GUID and kind)");
+        return fmu_error(c, "fmi2SetFMUstate: not a state of this FMU (of its GUID or instantiation token, and kind)");
     state_head h;
     memcpy(&h, blob, sizeof h);
     shimmy_error err = {0};
@@ -105,6 +105,7 @@ FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state)
         return fmi2Error;
     if (shimmy_sim_restore(c->sim, blob + sizeof h, (size_t)h.size - sizeof h, &err) != SHIMMY_OK)
         return fmu_fail(c, "fmi2SetFMUstate", &err, 1);
+    c->t_event = shimmy_sim_time(c->sim); /* the importer goes on from the state's time */
     if (c->state & BEFORE_INIT)
         c->restored = 1; /* the initialisation goes on from it */
     else if (!(h.state & BEFORE_INIT))

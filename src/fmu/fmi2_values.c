@@ -266,7 +266,7 @@ static fmi2Status set_one(fmu_instance *c, const char *fn, const fmu_var *v, dou
                              v->source == FMU_STATE ? ", as a start value" : "");
         break;
     default:
-        return fmu_error(c, "%s: '%s' is an %s: expected an input or a parameter", fn, v->name,
+        return fmu_error(c, "%s: '%s' is of causality %s: expected an input or a parameter", fn, v->name,
                          v->causality);
     }
     c->reset_needed = 1; /* the start made again at its next use */

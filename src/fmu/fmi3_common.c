@@ -23,8 +23,7 @@ static fmi3Instance instantiate(fmi3String name, fmi3String token, fmi3String pa
                                 fmi3Boolean logging, fmi3InstanceEnvironment env,
                                 fmi3LogMessageCallback log)
 {
-    if (!log)
-        return NULL; /* nobody to tell */
+    /* a NULL logger is allowed (FMI 3.0): then nothing is told */
     fmu_logger logger = {{NULL, NULL, NULL, NULL, NULL}, log, env};
     return fmu_make(name, cosim, token, path, 3, &logger, logging);
 }

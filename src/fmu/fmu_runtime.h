@@ -171,6 +171,7 @@ typedef struct {
     shimmy_model *model;
     shimmy_sim *sim;
     double t_start, t_stop;
+    double t_event;      /* Model Exchange: the last event's time (fmi2SetTime not before) */
     int stop_defined, tol_defined;
     double tol;
     double input[4];     /* by shimmy_input */
