@@ -124,28 +124,31 @@ void fmu_write_units(FILE *f, const fmu_layout *l)
     fputs("  </UnitDefinitions>\n", f);
 }
 
-static void write_types(FILE *f, const fmu_layout *l)
+void fmu_write_types(FILE *f, const fmu_layout *l)
 {
+    /* FMI 2.0: SimpleType/Enumeration; FMI 3.0: EnumerationType */
+    const char *open = l->fmi == 3 ? "    <EnumerationType" : "    <SimpleType";
+    const char *close = l->fmi == 3 ? "</EnumerationType>\n" : "</Enumeration></SimpleType>\n";
     fputs("  <TypeDefinitions>\n", f);
     for (int i = 0; i < l->n; i++) {
         const fmu_var *v = &l->var[i];
         if (v->type != FMU_ENUMERATION)
             continue;
         const shimmy_param *p = shimmy_param_at(v->index);
-        fputs("    <SimpleType", f);
+        fputs(open, f);
         fmu_xml_attr(f, "name", v->name);
-        fputs("><Enumeration>", f);
+        fputs(l->fmi == 3 ? ">" : "><Enumeration>", f);
         for (int k = 0; p->choices[k]; k++) {
             fputs("<Item", f);
             fmu_xml_attr(f, "name", p->choices[k]);
             fprintf(f, " value=\"%d\"/>", k + 1);
         }
-        fputs("</Enumeration></SimpleType>\n", f);
+        fputs(close, f);
     }
     fputs("  </TypeDefinitions>\n", f);
 }
 
-static void write_start(FILE *f, const fmu_var *v)
+void fmu_write_start(FILE *f, const fmu_var *v)
 {
     if (!v->has_start)
         return;
@@ -175,7 +178,7 @@ static void write_variables(FILE *f, const fmu_layout *l)
         if (v->type == FMU_ENUMERATION)
             fmu_xml_attr(f, "declaredType", v->name);
         fmu_xml_attr(f, "unit", v->unit);
-        write_start(f, v);
+        fmu_write_start(f, v);
         if (v->state_of >= 0)
             fprintf(f, " derivative=\"%d\"", v->state_of + 1);
         fputs("/>\n    </ScalarVariable>\n", f);
@@ -276,7 +279,7 @@ int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l
     fprintf(f, " canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\""
                " maxOutputDerivativeOrder=\"0\"%s/>\n", caps);
     fmu_write_units(f, l);
-    write_types(f, l);
+    fmu_write_types(f, l);
     fputs("  <LogCategories>\n    <Category name=\"logStatusError\" description=\"errors\"/>\n"
           "    <Category name=\"logEvents\" description=\"spin-up, lift-off, bottoming\"/>\n"
           "    <Category name=\"logCalls\" description=\"every FMI call\"/>\n  </LogCategories>\n", f);

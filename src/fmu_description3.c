@@ -7,27 +7,6 @@
 
 #include "fmu_internal.h"
 
-static void write_types(FILE *f, const fmu_layout *l)
-{
-    fputs("  <TypeDefinitions>\n", f);
-    for (int i = 0; i < l->n; i++) {
-        const fmu_var *v = &l->var[i];
-        if (v->type != FMU_ENUMERATION)
-            continue;
-        const shimmy_param *p = shimmy_param_at(v->index);
-        fputs("    <EnumerationType", f);
-        fmu_xml_attr(f, "name", v->name);
-        fputs(">", f);
-        for (int k = 0; p->choices[k]; k++) {
-            fputs("<Item", f);
-            fmu_xml_attr(f, "name", p->choices[k]);
-            fprintf(f, " value=\"%d\"/>", k + 1);
-        }
-        fputs("</EnumerationType>\n", f);
-    }
-    fputs("  </TypeDefinitions>\n", f);
-}
-
 static void write_variable(FILE *f, const fmu_layout *l, const fmu_var *v)
 {
     static const char *const elements[] = {"Float64", "Int32", "Boolean", "String",
@@ -44,15 +23,8 @@ static void write_variable(FILE *f, const fmu_layout *l, const fmu_var *v)
     fmu_xml_attr(f, "unit", v->unit);
     if (v->state_of >= 0)
         fprintf(f, " derivative=\"%u\"", l->var[v->state_of].vr);
-    if (v->has_start) {
-        switch (v->type) {
-        case FMU_REAL: fprintf(f, " start=\"%.17g\"", v->start); break;
-        case FMU_INTEGER: fprintf(f, " start=\"%d\"", (int)v->start); break;
-        case FMU_ENUMERATION: fprintf(f, " start=\"%d\"", (int)v->start + 1); break;
-        case FMU_BOOLEAN: fprintf(f, " start=\"%s\"", v->start != 0 ? "true" : "false"); break;
-        case FMU_STRING: break;
-        }
-    }
+    if (v->type != FMU_STRING)
+        fmu_write_start(f, v);
     if (v->type == FMU_STRING && v->has_start) {
         fputs("><Start", f);
         fmu_xml_attr(f, "value", v->start_text);
@@ -129,7 +101,7 @@ int fmu_write_description3(FILE *f, const shimmy_config *cfg, const fmu_layout *
                " providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\""
                " maxOutputDerivativeOrder=\"0\"%s/>\n", caps);
     fmu_write_units(f, l);
-    write_types(f, l);
+    fmu_write_types(f, l);
     fputs("  <LogCategories>\n    <Category name=\"logStatusError\" description=\"errors\"/>\n"
           "    <Category name=\"logEvents\" description=\"spin-up, lift-off, bottoming\"/>\n"
           "    <Category name=\"logCalls\" description=\"every FMI call\"/>\n  </LogCategories>\n", f);

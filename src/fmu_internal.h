@@ -94,10 +94,13 @@ int fmu_write_description3(FILE *f, const shimmy_config *cfg, const fmu_layout *
                            const char *identifier, const char *model_name);
 
 /* The pieces both write: XML text and attributes (escaped; NULL value: none), the unit
- * definitions, the knowns of a dependency list, the velocity state of a position state. */
+ * definitions, the enumeration types, a start value, the knowns of a dependency list, the
+ * velocity state of a position state. */
 void fmu_xml_text(FILE *f, const char *s);
 void fmu_xml_attr(FILE *f, const char *name, const char *value);
 void fmu_write_units(FILE *f, const fmu_layout *l);
+void fmu_write_types(FILE *f, const fmu_layout *l);
+void fmu_write_start(FILE *f, const fmu_var *v); /* a start attribute (FMI 2.0's strings too) */
 void fmu_write_knowns(FILE *f, const fmu_layout *l, int by_vr);
 int fmu_velocity_of(const fmu_layout *l, const fmu_var *state);
 
