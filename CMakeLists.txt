@@ -198,7 +198,8 @@ foreach(src ${SHIMMY_BENCH})
   target_link_libraries(${name} PRIVATE shimmy)
 endforeach()
 # bench_fmu drives the FMU through the tests' importer.
-target_sources(bench_fmu PRIVATE ${CMAKE_SOURCE_DIR}/tests/fmi_import.c)
+target_sources(bench_fmu PRIVATE ${CMAKE_SOURCE_DIR}/tests/fmi_import.c
+                                 ${CMAKE_SOURCE_DIR}/tests/fmi_common.c)
 target_link_libraries(bench_fmu PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP ${CMAKE_DL_LIBS})
 add_dependencies(bench_fmu shimmy_fmi2)
 # The C side of bench/bench_python.py: linked to libshimmy.so, the library pyshimmy loads.

@@ -51,137 +51,30 @@
  *    clocked states, parameters, the independent variable), those of InitialUnknown knowns of
  *    Initialization Mode (inputs, variables with initial exact, the independent variable). */
 #include "fmi3_import.h"
+#include "fmi_common.h"
 
-#include <dirent.h>
 #include <dlfcn.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
-#include <minizip/unzip.h>
 
 /* ---- strings, numbers -------------------------------------------------------------------- */
-
-static char *copy_text(const char *s)
-{
-    if (!s)
-        return NULL;
-    size_t n = strlen(s);
-    char *c = malloc(n + 1);
-    if (c)
-        memcpy(c, s, n + 1);
-    return c;
-}
-
-static void say(char *err, size_t errsize, const char *fmt, ...)
-{
-    if (!err || !errsize)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errsize, fmt, ap);
-    va_end(ap);
-}
-
-static int is_space(char c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r';
-}
-
-/* Whole-string numbers (surrounding white space allowed); 0 on success. */
-static int read_double(const char *s, double *out)
-{
-    if (!s)
-        return -1;
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s)
-        return -1;
-    while (is_space(*end))
-        end++;
-    if (*end)
-        return -1;
-    *out = v;
-    return 0;
-}
-
-static int read_ll(const char *s, long long *out)
-{
-    if (!s)
-        return -1;
-    char *end;
-    errno = 0;
-    long long v = strtoll(s, &end, 10);
-    if (end == s || errno)
-        return -1;
-    while (is_space(*end))
-        end++;
-    if (*end)
-        return -1;
-    *out = v;
-    return 0;
-}
-
-static int read_ull(const char *s, unsigned long long *out)
-{
-    if (!s)
-        return -1;
-    while (is_space(*s))
-        s++;
-    if (*s == '-')
-        return -1;
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 10);
-    if (end == s || errno)
-        return -1;
-    while (is_space(*end))
-        end++;
-    if (*end)
-        return -1;
-    *out = v;
-    return 0;
-}
 
 static int read_vr(const char *s, fmi3ValueReference *out)
 {
     unsigned long long v;
-    if (read_ull(s, &v) || v > 0xffffffffull)
+    if (fmi_read_ull(s, &v) || v > 0xffffffffull)
         return -1;
     *out = (fmi3ValueReference)v;
     return 0;
-}
-
-/* xs:boolean: 1 true, 0 false, -1 neither. */
-static int read_bool(const char *s)
-{
-    if (!s)
-        return -1;
-    if (!strcmp(s, "true") || !strcmp(s, "1"))
-        return 1;
-    if (!strcmp(s, "false") || !strcmp(s, "0"))
-        return 0;
-    return -1;
-}
-
-static int c_identifier(const char *s)
-{
-    if (!s || !(*s == '_' || (*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z')))
-        return 0;
-    for (s++; *s; s++)
-        if (!(*s == '_' || (*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z')
-              || (*s >= '0' && *s <= '9')))
-            return 0;
-    return 1;
 }
 
 /* ---- the structured naming convention ---------------------------------------------------- */
@@ -276,32 +169,9 @@ static int structured_name(const char *s)
 
 /* ---- XML helpers ------------------------------------------------------------------------- */
 
-static char *prop(xmlNode *n, const char *name)
-{
-    xmlChar *v = xmlGetProp(n, (const xmlChar *)name);
-    if (!v)
-        return NULL;
-    char *s = copy_text((const char *)v);
-    xmlFree(v);
-    return s;
-}
-
 static int has_prop(xmlNode *n, const char *name)
 {
     return xmlHasProp(n, (const xmlChar *)name) != NULL;
-}
-
-static int named(const xmlNode *n, const char *name)
-{
-    return n->type == XML_ELEMENT_NODE && !strcmp((const char *)n->name, name);
-}
-
-static size_t count_named(xmlNode *parent, const char *name)
-{
-    size_t k = 0;
-    for (xmlNode *c = parent->children; c; c = c->next)
-        k += named(c, name);
-    return k;
 }
 
 static size_t count_elements(xmlNode *parent)
@@ -315,13 +185,13 @@ static size_t count_elements(xmlNode *parent)
 /* A Boolean capability flag: its value (0 when absent); an unreadable one is remembered. */
 static int flag(xmlNode *n, const char *name, fmu3_kind *k)
 {
-    char *s = prop(n, name);
+    char *s = fmi_xml_attr(n, name);
     if (!s)
         return 0;
-    int b = read_bool(s);
+    int b = fmi_read_bool(s);
     free(s);
     if (b < 0 && !k->bad_flag)
-        k->bad_flag = copy_text(name);
+        k->bad_flag = fmi_strdup(name);
     return b == 1;
 }
 
@@ -372,23 +242,12 @@ const char *fmu3_causality_name(fmu3_causality c)
     return c < FMU3_CAUSALITY_BAD ? causality_names[c] : "(bad)";
 }
 
-/* The index of s in names, `absent` if s is NULL, `bad` if not found. */
-static int which(const char *s, const char *const *names, int n, int absent, int bad)
-{
-    if (!s)
-        return absent;
-    for (int i = 0; i < n; i++)
-        if (!strcmp(s, names[i]))
-            return i;
-    return bad;
-}
-
 /* ---- parsing ------------------------------------------------------------------------------ */
 
 static void parse_kind(xmlNode *n, fmu3_kind *k)
 {
     k->present = 1;
-    k->model_identifier = prop(n, "modelIdentifier");
+    k->model_identifier = fmi_xml_attr(n, "modelIdentifier");
     k->needs_execution_tool = flag(n, "needsExecutionTool", k);
     k->can_be_instantiated_only_once_per_process =
         flag(n, "canBeInstantiatedOnlyOncePerProcess", k);
@@ -406,22 +265,22 @@ static void parse_kind(xmlNode *n, fmu3_kind *k)
     k->might_return_early_from_do_step = flag(n, "mightReturnEarlyFromDoStep", k);
     k->can_return_early_after_intermediate_update =
         flag(n, "canReturnEarlyAfterIntermediateUpdate", k);
-    char *s = prop(n, "maxOutputDerivativeOrder");
+    char *s = fmi_xml_attr(n, "maxOutputDerivativeOrder");
     long long v;
-    k->max_output_derivative_order = s && !read_ll(s, &v) && v >= 0 && v < INT_MAX ? (int)v : 0;
+    k->max_output_derivative_order = s && !fmi_read_ll(s, &v) && v >= 0 && v < INT_MAX ? (int)v : 0;
     free(s);
 }
 
 /* The name attributes of the children called `elem` into a malloc'd array. */
 static int parse_names(xmlNode *n, const char *elem, char ***out, size_t *count)
 {
-    size_t k = count_named(n, elem);
+    size_t k = fmi_xml_count(n, elem);
     *out = calloc(k ? k : 1, sizeof **out);
     if (!*out)
         return -1;
     for (xmlNode *c = n->children; c; c = c->next)
-        if (named(c, elem))
-            (*out)[(*count)++] = prop(c, "name");
+        if (fmi_xml_is(c, elem))
+            (*out)[(*count)++] = fmi_xml_attr(c, "name");
     return 0;
 }
 
@@ -435,23 +294,23 @@ static int parse_type_defs(xmlNode *n, fmu3_md *md)
             continue;
         fmu3_type_def *td = &md->types[md->ntypes++];
         td->type = element_type(c, "Type");
-        td->name = prop(c, "name");
+        td->name = fmi_xml_attr(c, "name");
         if (is_float(td->type))
-            td->unit = prop(c, "unit");
+            td->unit = fmi_xml_attr(c, "unit");
         if (td->type != FMU3_ENUMERATION)
             continue;
-        size_t ni = count_named(c, "Item");
+        size_t ni = fmi_xml_count(c, "Item");
         td->items = calloc(ni ? ni : 1, sizeof *td->items);
         if (!td->items)
             return -1;
         for (xmlNode *it = c->children; it; it = it->next) {
-            if (!named(it, "Item"))
+            if (!fmi_xml_is(it, "Item"))
                 continue;
             fmu3_enum_item *item = &td->items[td->nitems++];
-            item->name = prop(it, "name");
-            item->description = prop(it, "description");
-            char *v = prop(it, "value");
-            if (read_ll(v, &item->value))
+            item->name = fmi_xml_attr(it, "name");
+            item->description = fmi_xml_attr(it, "description");
+            char *v = fmi_xml_attr(it, "value");
+            if (fmi_read_ll(v, &item->value))
                 item->value = LLONG_MIN; /* reported by the checker */
             free(v);
         }
@@ -465,11 +324,11 @@ static void parse_start_real(fmu3_var *v)
     if (!v->start)
         return;
     if (v->type == FMU3_BOOLEAN) {
-        int b = read_bool(v->start);
+        int b = fmi_read_bool(v->start);
         v->start_real = b < 0 ? NAN : b;
     } else if (is_float(v->type) || is_integer(v->type) || v->type == FMU3_ENUMERATION) {
         double d;
-        if (!read_double(v->start, &d))
+        if (!fmi_read_double(v->start, &d))
             v->start_real = d;
     }
 }
@@ -477,32 +336,35 @@ static void parse_start_real(fmu3_var *v)
 static int parse_variable(xmlNode *c, fmu3_type t, fmu3_var *v)
 {
     v->type = t;
-    v->name = prop(c, "name");
-    v->description = prop(c, "description");
-    char *s = prop(c, "valueReference");
+    v->name = fmi_xml_attr(c, "name");
+    v->description = fmi_xml_attr(c, "description");
+    char *s = fmi_xml_attr(c, "valueReference");
     v->has_vr = s && !read_vr(s, &v->vr);
     free(s);
-    s = prop(c, "causality");
-    v->causality = (fmu3_causality)which(s, causality_names, 7, FMU3_LOCAL, FMU3_CAUSALITY_BAD);
+    s = fmi_xml_attr(c, "causality");
+    v->causality =
+        (fmu3_causality)fmi_lookup(s, causality_names, 7, FMU3_LOCAL, FMU3_CAUSALITY_BAD);
     free(s);
-    s = prop(c, "variability");
+    s = fmi_xml_attr(c, "variability");
     v->variability_given = s != NULL;
     int dflt = (v->causality == FMU3_PARAMETER || v->causality == FMU3_CALCULATED_PARAMETER
                 || v->causality == FMU3_STRUCTURAL_PARAMETER)
                    ? FMU3_FIXED
                : is_float(t) ? FMU3_CONTINUOUS
                              : FMU3_DISCRETE;
-    v->variability = (fmu3_variability)which(s, variability_names, 5, dflt, FMU3_VARIABILITY_BAD);
+    v->variability =
+        (fmu3_variability)fmi_lookup(s, variability_names, 5, dflt, FMU3_VARIABILITY_BAD);
     free(s);
-    s = prop(c, "initial");
-    v->initial = s ? (fmu3_initial)(which(s, initial_names + 1, 3, -1, FMU3_INITIAL_BAD - 1) + 1)
-                   : FMU3_INITIAL_NONE;
+    s = fmi_xml_attr(c, "initial");
+    v->initial =
+        s ? (fmu3_initial)(fmi_lookup(s, initial_names + 1, 3, -1, FMU3_INITIAL_BAD - 1) + 1)
+          : FMU3_INITIAL_NONE;
     free(s);
-    v->declared_type = prop(c, "declaredType");
+    v->declared_type = fmi_xml_attr(c, "declaredType");
     v->start_attribute = has_prop(c, "start");
     if (is_float(t)) {
-        v->unit = prop(c, "unit");
-        s = prop(c, "derivative");
+        v->unit = fmi_xml_attr(c, "unit");
+        s = fmi_xml_attr(c, "derivative");
         if (s) {
             v->has_derivative = 1;
             v->derivative_ok = !read_vr(s, &v->derivative);
@@ -511,22 +373,22 @@ static int parse_variable(xmlNode *c, fmu3_type t, fmu3_var *v)
     }
     v->has_previous = has_prop(c, "previous");
     v->has_clocks = has_prop(c, "clocks");
-    size_t nal = count_named(c, "Alias");
+    size_t nal = fmi_xml_count(c, "Alias");
     v->aliases = calloc(nal ? nal : 1, sizeof *v->aliases);
     if (!v->aliases)
         return -1;
     for (xmlNode *e = c->children; e; e = e->next) {
-        if (named(e, "Dimension"))
+        if (fmi_xml_is(e, "Dimension"))
             v->ndims++;
-        else if (named(e, "Alias"))
-            v->aliases[v->naliases++] = prop(e, "name");
-        else if (named(e, "Start")) {
+        else if (fmi_xml_is(e, "Alias"))
+            v->aliases[v->naliases++] = fmi_xml_attr(e, "name");
+        else if (fmi_xml_is(e, "Start")) {
             if (!v->nstart_elems++ && (t == FMU3_STRING || t == FMU3_BINARY))
-                v->start = prop(e, "value");
+                v->start = fmi_xml_attr(e, "value");
         }
     }
     if (t != FMU3_STRING && t != FMU3_BINARY)
-        v->start = prop(c, "start");
+        v->start = fmi_xml_attr(c, "start");
     parse_start_real(v);
     return 0;
 }
@@ -555,12 +417,12 @@ static int parse_vr_list(const char *s, fmi3ValueReference **out, size_t *n, siz
 {
     size_t words = 0;
     for (const char *p = s; *p;) {
-        while (is_space(*p))
+        while (fmi_is_space(*p))
             p++;
         if (!*p)
             break;
         words++;
-        while (*p && !is_space(*p))
+        while (*p && !fmi_is_space(*p))
             p++;
     }
     *out = calloc(words ? words : 1, sizeof **out);
@@ -568,12 +430,12 @@ static int parse_vr_list(const char *s, fmi3ValueReference **out, size_t *n, siz
         return -1;
     char tok[64];
     for (const char *p = s; *p;) {
-        while (is_space(*p))
+        while (fmi_is_space(*p))
             p++;
         if (!*p)
             break;
         size_t len = 0;
-        while (p[len] && !is_space(p[len]))
+        while (p[len] && !fmi_is_space(p[len]))
             len++;
         fmi3ValueReference vr;
         if (len < sizeof tok) {
@@ -597,18 +459,18 @@ static int parse_kinds(const char *s, fmu3_dep_kind **out, size_t *n)
         return -1;
     char tok[32];
     for (const char *p = s; *p;) {
-        while (is_space(*p))
+        while (fmi_is_space(*p))
             p++;
         if (!*p)
             break;
         size_t len = 0;
-        while (p[len] && !is_space(p[len]))
+        while (p[len] && !fmi_is_space(p[len]))
             len++;
         int k = FMU3_DEP_BAD;
         if (len < sizeof tok) {
             memcpy(tok, p, len);
             tok[len] = '\0';
-            k = which(tok, kind_names, 5, FMU3_DEP_BAD, FMU3_DEP_BAD);
+            k = fmi_lookup(tok, kind_names, 5, FMU3_DEP_BAD, FMU3_DEP_BAD);
         }
         (*out)[(*n)++] = (fmu3_dep_kind)k;
         p += len;
@@ -618,10 +480,10 @@ static int parse_kinds(const char *s, fmu3_dep_kind **out, size_t *n)
 
 static int parse_unknown(xmlNode *c, fmu3_unknown *u)
 {
-    char *s = prop(c, "valueReference");
+    char *s = fmi_xml_attr(c, "valueReference");
     u->has_vr = s && !read_vr(s, &u->vr);
     free(s);
-    s = prop(c, "dependencies");
+    s = fmi_xml_attr(c, "dependencies");
     if (s) {
         u->deps_given = 1;
         if (parse_vr_list(s, &u->deps, &u->ndeps, &u->nbad_deps)) {
@@ -630,7 +492,7 @@ static int parse_unknown(xmlNode *c, fmu3_unknown *u)
         }
     }
     free(s);
-    s = prop(c, "dependenciesKind");
+    s = fmi_xml_attr(c, "dependenciesKind");
     if (s) {
         u->kinds_given = 1;
         if (parse_kinds(s, &u->kinds, &u->nkinds)) {
@@ -652,7 +514,7 @@ static int parse_structure(xmlNode *n, fmu3_md *md)
     size_t *counts[5] = {&md->noutputs, &md->nderivatives, &md->nclocked_states,
                          &md->ninitial_unknowns, &md->nevent_indicators};
     for (int k = 0; k < 5; k++) {
-        size_t cnt = count_named(n, structure_names[k]);
+        size_t cnt = fmi_xml_count(n, structure_names[k]);
         *lists[k] = calloc(cnt ? cnt : 1, sizeof **lists[k]);
         if (!*lists[k])
             return -1;
@@ -661,7 +523,7 @@ static int parse_structure(xmlNode *n, fmu3_md *md)
     for (xmlNode *c = n->children; c; c = c->next) {
         if (c->type != XML_ELEMENT_NODE)
             continue;
-        int k = which((const char *)c->name, structure_names, 5, -1, -1);
+        int k = fmi_lookup((const char *)c->name, structure_names, 5, -1, -1);
         if (k < 0) {
             md->nstructure_other++;
             continue;
@@ -678,72 +540,70 @@ static int parse_structure(xmlNode *n, fmu3_md *md)
 static int parse_root(xmlDoc *doc, fmu3_md *md, char *err, size_t errsize)
 {
     xmlNode *root = xmlDocGetRootElement(doc);
-    if (!root || !named(root, "fmiModelDescription")) {
-        say(err, errsize, "the root element is not fmiModelDescription");
+    if (!root || !fmi_xml_is(root, "fmiModelDescription")) {
+        fmi_seterr(err, errsize, "the root element is not fmiModelDescription");
         return -1;
     }
-    md->fmi_version = prop(root, "fmiVersion");
-    md->model_name = prop(root, "modelName");
-    md->instantiation_token = prop(root, "instantiationToken");
-    md->description = prop(root, "description");
-    md->generation_tool = prop(root, "generationTool");
-    md->variable_naming_convention = prop(root, "variableNamingConvention");
+    md->fmi_version = fmi_xml_attr(root, "fmiVersion");
+    md->model_name = fmi_xml_attr(root, "modelName");
+    md->instantiation_token = fmi_xml_attr(root, "instantiationToken");
+    md->description = fmi_xml_attr(root, "description");
+    md->generation_tool = fmi_xml_attr(root, "generationTool");
+    md->variable_naming_convention = fmi_xml_attr(root, "variableNamingConvention");
     md->fmi2_attributes = has_prop(root, "guid") || has_prop(root, "numberOfEventIndicators");
     int have_vars = 0;
     for (xmlNode *c = root->children; c; c = c->next) {
         int rc = 0;
-        if (named(c, "ModelExchange"))
+        if (fmi_xml_is(c, "ModelExchange"))
             parse_kind(c, &md->me);
-        else if (named(c, "CoSimulation"))
+        else if (fmi_xml_is(c, "CoSimulation"))
             parse_kind(c, &md->cs);
-        else if (named(c, "ScheduledExecution"))
+        else if (fmi_xml_is(c, "ScheduledExecution"))
             parse_kind(c, &md->se);
-        else if (named(c, "UnitDefinitions"))
+        else if (fmi_xml_is(c, "UnitDefinitions"))
             rc = parse_names(c, "Unit", &md->units, &md->nunits);
-        else if (named(c, "TypeDefinitions"))
+        else if (fmi_xml_is(c, "TypeDefinitions"))
             rc = parse_type_defs(c, md);
-        else if (named(c, "LogCategories"))
+        else if (fmi_xml_is(c, "LogCategories"))
             rc = parse_names(c, "Category", &md->categories, &md->ncategories);
-        else if (named(c, "DefaultExperiment")) {
+        else if (fmi_xml_is(c, "DefaultExperiment")) {
             md->has_default_experiment = 1;
             char *s;
-            s = prop(c, "startTime");
-            md->de_has_start = s && !read_double(s, &md->de_start);
+            s = fmi_xml_attr(c, "startTime");
+            md->de_has_start = s && !fmi_read_double(s, &md->de_start);
             free(s);
-            s = prop(c, "stopTime");
-            md->de_has_stop = s && !read_double(s, &md->de_stop);
+            s = fmi_xml_attr(c, "stopTime");
+            md->de_has_stop = s && !fmi_read_double(s, &md->de_stop);
             free(s);
-            s = prop(c, "tolerance");
-            md->de_has_tolerance = s && !read_double(s, &md->de_tolerance);
+            s = fmi_xml_attr(c, "tolerance");
+            md->de_has_tolerance = s && !fmi_read_double(s, &md->de_tolerance);
             free(s);
-            s = prop(c, "stepSize");
-            md->de_has_step = s && !read_double(s, &md->de_step);
+            s = fmi_xml_attr(c, "stepSize");
+            md->de_has_step = s && !fmi_read_double(s, &md->de_step);
             free(s);
-        } else if (named(c, "ModelVariables")) {
+        } else if (fmi_xml_is(c, "ModelVariables")) {
             have_vars = 1;
             rc = parse_variables(c, md);
-        } else if (named(c, "ModelStructure"))
+        } else if (fmi_xml_is(c, "ModelStructure"))
             rc = parse_structure(c, md);
         if (rc) {
-            say(err, errsize, "out of memory reading the description");
+            fmi_seterr(err, errsize, "out of memory reading the description");
             return -1;
         }
     }
     if (!have_vars) {
-        say(err, errsize, "no ModelVariables element");
+        fmi_seterr(err, errsize, "no ModelVariables element");
         return -1;
     }
     return 0;
 }
 
+/* The document (NULL: fmi_xml_read said why) into *md; it is freed. */
 static int parse_doc(xmlDoc *doc, fmu3_md *md, char *err, size_t errsize)
 {
-    if (!doc) {
-        const xmlError *e = xmlGetLastError();
-        say(err, errsize, "modelDescription.xml is not well-formed XML: %s",
-            e && e->message ? e->message : "?");
+    memset(md, 0, sizeof *md);
+    if (!doc)
         return -1;
-    }
     int rc = parse_root(doc, md, err, errsize);
     xmlFreeDoc(doc);
     if (rc)
@@ -753,24 +613,12 @@ static int parse_doc(xmlDoc *doc, fmu3_md *md, char *err, size_t errsize)
 
 int fmu3_md_parse_file(const char *path, fmu3_md *md, char *err, size_t errsize)
 {
-    memset(md, 0, sizeof *md);
-    say(err, errsize, "%s", "");
-    return parse_doc(
-        xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING), md, err,
-        errsize);
+    return parse_doc(fmi_xml_read(path, NULL, 0, err, errsize), md, err, errsize);
 }
 
 int fmu3_md_parse_memory(const char *xml, size_t len, fmu3_md *md, char *err, size_t errsize)
 {
-    memset(md, 0, sizeof *md);
-    say(err, errsize, "%s", "");
-    if (len > INT_MAX) {
-        say(err, errsize, "description too large");
-        return -1;
-    }
-    return parse_doc(xmlReadMemory(xml, (int)len, "modelDescription.xml", NULL,
-                                   XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING),
-                     md, err, errsize);
+    return parse_doc(fmi_xml_read(NULL, xml, len, err, errsize), md, err, errsize);
 }
 
 static void free_strings(char **s, size_t n)
@@ -856,28 +704,6 @@ int fmu3_md_index_of_vr(const fmu3_md *md, fmi3ValueReference vr)
 }
 
 /* ---- the rules ---------------------------------------------------------------------------- */
-
-typedef struct {
-    char *buf;
-    size_t size, len;
-    int count;
-} findings;
-
-static void problem(findings *f, const char *fmt, ...)
-{
-    f->count++;
-    if (!f->buf || f->size < 2 || f->len + 1 >= f->size)
-        return;
-    if (f->len) {
-        int k = snprintf(f->buf + f->len, f->size - f->len, "; ");
-        f->len = k > 0 && f->len + (size_t)k < f->size ? f->len + (size_t)k : f->size - 1;
-    }
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(f->buf + f->len, f->size - f->len, fmt, ap);
-    va_end(ap);
-    f->len = k > 0 && f->len + (size_t)k < f->size ? f->len + (size_t)k : f->size - 1;
-}
 
 fmu3_initial fmu3_initial_effective(const fmu3_var *v)
 {
@@ -974,16 +800,16 @@ static int unit_known(const fmu3_md *md, const char *u)
     return 0;
 }
 
-static void check_unique_names(char **names, size_t n, const char *what, findings *f)
+static void check_unique_names(char **names, size_t n, const char *what, fmi_findings *f)
 {
     for (size_t i = 0; i < n; i++) {
         if (!names[i] || !*names[i]) {
-            problem(f, "%s %zu has no name", what, i + 1);
+            fmi_problem(f, "%s %zu has no name", what, i + 1);
             continue;
         }
         for (size_t k = 0; k < i; k++)
             if (names[k] && !strcmp(names[k], names[i])) {
-                problem(f, "%s %s defined twice", what, names[i]);
+                fmi_problem(f, "%s %s defined twice", what, names[i]);
                 break;
             }
     }
@@ -1007,48 +833,48 @@ static int version_ok(const char *s)
     return !*p || (*p == '-' && p[1]);
 }
 
-static void check_kind(const fmu3_kind *k, const char *what, findings *f)
+static void check_kind(const fmu3_kind *k, const char *what, fmi_findings *f)
 {
     if (!k->present)
         return;
-    if (!c_identifier(k->model_identifier))
-        problem(f, "%s modelIdentifier \"%s\" is not a C identifier", what,
-                k->model_identifier ? k->model_identifier : "");
+    if (!fmi_c_identifier(k->model_identifier))
+        fmi_problem(f, "%s modelIdentifier \"%s\" is not a C identifier", what,
+                    k->model_identifier ? k->model_identifier : "");
     if (k->bad_flag)
-        problem(f, "%s: %s is not an xs:boolean", what, k->bad_flag);
+        fmi_problem(f, "%s: %s is not an xs:boolean", what, k->bad_flag);
     if (k->can_serialize_fmu_state && !k->can_get_and_set_fmu_state)
-        problem(f, "%s: canSerializeFMUState without canGetAndSetFMUState", what);
+        fmi_problem(f, "%s: canSerializeFMUState without canGetAndSetFMUState", what);
 }
 
-static void check_header(const fmu3_md *md, findings *f)
+static void check_header(const fmu3_md *md, fmi_findings *f)
 {
     if (!version_ok(md->fmi_version))
-        problem(f, "fmiVersion \"%s\" is not 3.MINOR[.PATCH]",
-                md->fmi_version ? md->fmi_version : "");
+        fmi_problem(f, "fmiVersion \"%s\" is not 3.MINOR[.PATCH]",
+                    md->fmi_version ? md->fmi_version : "");
     if (!md->model_name || !*md->model_name)
-        problem(f, "no modelName");
+        fmi_problem(f, "no modelName");
     if (!md->instantiation_token || !*md->instantiation_token)
-        problem(f, "no instantiationToken");
+        fmi_problem(f, "no instantiationToken");
     const char *nc = md->variable_naming_convention;
     if (nc && strcmp(nc, "flat") && strcmp(nc, "structured"))
-        problem(f, "variableNamingConvention \"%s\" is neither flat nor structured", nc);
+        fmi_problem(f, "variableNamingConvention \"%s\" is neither flat nor structured", nc);
     if (md->fmi2_attributes)
-        problem(f, "FMI 2.0 attributes (guid, numberOfEventIndicators) on fmiModelDescription");
+        fmi_problem(f, "FMI 2.0 attributes (guid, numberOfEventIndicators) on fmiModelDescription");
     if (!md->me.present && !md->cs.present && !md->se.present)
-        problem(f, "none of ModelExchange, CoSimulation, ScheduledExecution");
+        fmi_problem(f, "none of ModelExchange, CoSimulation, ScheduledExecution");
     check_kind(&md->me, "ModelExchange", f);
     check_kind(&md->cs, "CoSimulation", f);
     check_kind(&md->se, "ScheduledExecution", f);
     if (md->de_has_start && md->de_has_stop && !(md->de_start < md->de_stop))
-        problem(f, "DefaultExperiment startTime %g not below stopTime %g", md->de_start,
-                md->de_stop);
+        fmi_problem(f, "DefaultExperiment startTime %g not below stopTime %g", md->de_start,
+                    md->de_stop);
     if (md->de_has_tolerance && !(md->de_tolerance > 0))
-        problem(f, "DefaultExperiment tolerance %g not positive", md->de_tolerance);
+        fmi_problem(f, "DefaultExperiment tolerance %g not positive", md->de_tolerance);
     if (md->de_has_step && !(md->de_step > 0))
-        problem(f, "DefaultExperiment stepSize %g not positive", md->de_step);
+        fmi_problem(f, "DefaultExperiment stepSize %g not positive", md->de_step);
 }
 
-static void check_definitions(const fmu3_md *md, findings *f)
+static void check_definitions(const fmu3_md *md, fmi_findings *f)
 {
     check_unique_names(md->units, md->nunits, "Unit", f);
     check_unique_names(md->categories, md->ncategories, "log Category", f);
@@ -1056,30 +882,30 @@ static void check_definitions(const fmu3_md *md, findings *f)
         const fmu3_type_def *t = &md->types[i];
         const char *tn = t->name ? t->name : "?";
         if (!t->name || !*t->name)
-            problem(f, "type definition %zu has no name", i + 1);
+            fmi_problem(f, "type definition %zu has no name", i + 1);
         for (size_t k = 0; t->name && k < i; k++)
             if (md->types[k].name && !strcmp(md->types[k].name, t->name)) {
-                problem(f, "type %s defined twice", t->name);
+                fmi_problem(f, "type %s defined twice", t->name);
                 break;
             }
         if (t->type == FMU3_NTYPES)
-            problem(f, "type definition %s is no Float32Type ... ClockType element", tn);
+            fmi_problem(f, "type definition %s is no Float32Type ... ClockType element", tn);
         if (t->unit && !unit_known(md, t->unit))
-            problem(f, "type %s: unit \"%s\" not in UnitDefinitions", tn, t->unit);
+            fmi_problem(f, "type %s: unit \"%s\" not in UnitDefinitions", tn, t->unit);
         if (t->type != FMU3_ENUMERATION)
             continue;
         if (!t->nitems)
-            problem(f, "EnumerationType %s has no Item", tn);
+            fmi_problem(f, "EnumerationType %s has no Item", tn);
         for (size_t k = 0; k < t->nitems; k++) {
             if (!t->items[k].name || !*t->items[k].name || t->items[k].value == LLONG_MIN)
-                problem(f, "EnumerationType %s: item %zu without a name or an integer value", tn,
-                        k + 1);
+                fmi_problem(f, "EnumerationType %s: item %zu without a name or an integer value",
+                            tn, k + 1);
             for (size_t j = 0; j < k; j++)
                 if (t->items[j].value == t->items[k].value
                     || (t->items[j].name && t->items[k].name
                         && !strcmp(t->items[j].name, t->items[k].name)))
-                    problem(f, "EnumerationType %s: items %zu and %zu share a name or a value", tn,
-                            j + 1, k + 1);
+                    fmi_problem(f, "EnumerationType %s: items %zu and %zu share a name or a value",
+                                tn, j + 1, k + 1);
         }
     }
 }
@@ -1093,28 +919,28 @@ static int value_ok(const fmu3_md *md, const fmu3_var *v, const char *s)
     switch (v->type) {
     case FMU3_FLOAT32:
     case FMU3_FLOAT64:
-        return !read_double(s, &d);
+        return !fmi_read_double(s, &d);
     case FMU3_INT8:
-        return !read_ll(s, &ll) && ll >= INT8_MIN && ll <= INT8_MAX;
+        return !fmi_read_ll(s, &ll) && ll >= INT8_MIN && ll <= INT8_MAX;
     case FMU3_INT16:
-        return !read_ll(s, &ll) && ll >= INT16_MIN && ll <= INT16_MAX;
+        return !fmi_read_ll(s, &ll) && ll >= INT16_MIN && ll <= INT16_MAX;
     case FMU3_INT32:
-        return !read_ll(s, &ll) && ll >= INT32_MIN && ll <= INT32_MAX;
+        return !fmi_read_ll(s, &ll) && ll >= INT32_MIN && ll <= INT32_MAX;
     case FMU3_INT64:
-        return !read_ll(s, &ll);
+        return !fmi_read_ll(s, &ll);
     case FMU3_UINT8:
-        return !read_ull(s, &ull) && ull <= UINT8_MAX;
+        return !fmi_read_ull(s, &ull) && ull <= UINT8_MAX;
     case FMU3_UINT16:
-        return !read_ull(s, &ull) && ull <= UINT16_MAX;
+        return !fmi_read_ull(s, &ull) && ull <= UINT16_MAX;
     case FMU3_UINT32:
-        return !read_ull(s, &ull) && ull <= UINT32_MAX;
+        return !fmi_read_ull(s, &ull) && ull <= UINT32_MAX;
     case FMU3_UINT64:
-        return !read_ull(s, &ull);
+        return !fmi_read_ull(s, &ull);
     case FMU3_BOOLEAN:
-        return read_bool(s) >= 0;
+        return fmi_read_bool(s) >= 0;
     case FMU3_ENUMERATION: {
         const fmu3_type_def *t = type_def(md, v->declared_type);
-        if (read_ll(s, &ll) || !t)
+        if (fmi_read_ll(s, &ll) || !t)
             return 0;
         for (size_t k = 0; k < t->nitems; k++)
             if (t->items[k].value == ll)
@@ -1133,7 +959,7 @@ static int value_ok(const fmu3_md *md, const fmu3_var *v, const char *s)
     }
 }
 
-static void check_start(const fmu3_md *md, size_t i, findings *f)
+static void check_start(const fmu3_md *md, size_t i, fmi_findings *f)
 {
     const fmu3_var *v = &md->vars[i];
     fmu3_initial ini = fmu3_initial_effective(v);
@@ -1146,35 +972,35 @@ static void check_start(const fmu3_md *md, size_t i, findings *f)
     if (v->type == FMU3_CLOCK)
         need = 0; /* a Clock's start is not its value */
     if (text_type && v->start_attribute)
-        problem(f, "%s: a %s takes its start as <Start value=...>, not as an attribute",
-                var_name(md, i), fmu3_type_name(v->type));
+        fmi_problem(f, "%s: a %s takes its start as <Start value=...>, not as an attribute",
+                    var_name(md, i), fmu3_type_name(v->type));
     if (!text_type && v->nstart_elems)
-        problem(f, "%s: <Start> elements on a %s", var_name(md, i), fmu3_type_name(v->type));
+        fmi_problem(f, "%s: <Start> elements on a %s", var_name(md, i), fmu3_type_name(v->type));
     if (need && !given)
-        problem(f, "%s (%s, initial %s) has no start", var_name(md, i),
-                fmu3_causality_name(v->causality), initial_names[ini]);
+        fmi_problem(f, "%s (%s, initial %s) has no start", var_name(md, i),
+                    fmu3_causality_name(v->causality), initial_names[ini]);
     if (forbid && given)
-        problem(f, "%s (%s, initial %s) must not have a start", var_name(md, i),
-                fmu3_causality_name(v->causality), initial_names[ini]);
+        fmi_problem(f, "%s (%s, initial %s) must not have a start", var_name(md, i),
+                    fmu3_causality_name(v->causality), initial_names[ini]);
     if (v->start && !value_ok(md, v, v->start))
-        problem(f, "%s: start \"%s\" is not a %s value%s%s", var_name(md, i), v->start,
-                fmu3_type_name(v->type), v->declared_type ? " of " : "",
-                v->declared_type ? v->declared_type : "");
+        fmi_problem(f, "%s: start \"%s\" is not a %s value%s%s", var_name(md, i), v->start,
+                    fmu3_type_name(v->type), v->declared_type ? " of " : "",
+                    v->declared_type ? v->declared_type : "");
 }
 
-static void check_variables(const fmu3_md *md, findings *f)
+static void check_variables(const fmu3_md *md, fmi_findings *f)
 {
     size_t nindep = 0;
     if (md->nvars_unknown_elem)
-        problem(f, "%zu children of ModelVariables are no variable element",
-                md->nvars_unknown_elem);
+        fmi_problem(f, "%zu children of ModelVariables are no variable element",
+                    md->nvars_unknown_elem);
     int structured =
         md->variable_naming_convention && !strcmp(md->variable_naming_convention, "structured");
     for (size_t i = 0; i < md->nvars; i++) {
         const fmu3_var *v = &md->vars[i];
         const char *vn = var_name(md, i);
         if (!v->name || !*v->name)
-            problem(f, "variable %zu has no name", i + 1);
+            fmi_problem(f, "variable %zu has no name", i + 1);
         else {
             int dup = 0;
             for (size_t k = 0; k < i && !dup; k++) {
@@ -1184,14 +1010,14 @@ static void check_variables(const fmu3_md *md, findings *f)
                     dup = o->aliases[a] && !strcmp(o->aliases[a], v->name);
             }
             if (dup)
-                problem(f, "name %s used twice", v->name);
+                fmi_problem(f, "name %s used twice", v->name);
             if (structured && !structured_name(v->name))
-                problem(f, "name %s does not follow the structured naming convention", v->name);
+                fmi_problem(f, "name %s does not follow the structured naming convention", v->name);
         }
         for (size_t a = 0; a < v->naliases; a++) {
             const char *an = v->aliases[a];
             if (!an || !*an) {
-                problem(f, "%s: an Alias without a name", vn);
+                fmi_problem(f, "%s: an Alias without a name", vn);
                 continue;
             }
             int dup = 0;
@@ -1204,80 +1030,81 @@ static void check_variables(const fmu3_md *md, findings *f)
                     dup = o->aliases[b] && !strcmp(o->aliases[b], an);
             }
             if (dup)
-                problem(f, "name %s used twice (an Alias of %s)", an, vn);
+                fmi_problem(f, "name %s used twice (an Alias of %s)", an, vn);
         }
         if (!v->has_vr)
-            problem(f, "%s has no valueReference", vn);
+            fmi_problem(f, "%s has no valueReference", vn);
         for (size_t k = 0; k < i && v->has_vr; k++)
             if (md->vars[k].has_vr && md->vars[k].vr == v->vr) {
-                problem(f, "value reference %u of %s %s already used by %s %s", v->vr,
-                        fmu3_type_name(v->type), vn, fmu3_type_name(md->vars[k].type),
-                        var_name(md, k));
+                fmi_problem(f, "value reference %u of %s %s already used by %s %s", v->vr,
+                            fmu3_type_name(v->type), vn, fmu3_type_name(md->vars[k].type),
+                            var_name(md, k));
                 break;
             }
         if (v->causality == FMU3_CAUSALITY_BAD) {
-            problem(f, "%s: unknown causality", vn);
+            fmi_problem(f, "%s: unknown causality", vn);
             continue;
         }
         if (v->variability == FMU3_VARIABILITY_BAD) {
-            problem(f, "%s: unknown variability", vn);
+            fmi_problem(f, "%s: unknown variability", vn);
             continue;
         }
         if (v->initial == FMU3_INITIAL_BAD) {
-            problem(f, "%s: unknown initial", vn);
+            fmi_problem(f, "%s: unknown initial", vn);
             continue;
         }
         if (!combination_ok(v->causality, v->variability))
-            problem(f, "%s: causality %s with variability %s is not allowed", vn,
-                    causality_names[v->causality], variability_names[v->variability]);
+            fmi_problem(f, "%s: causality %s with variability %s is not allowed", vn,
+                        causality_names[v->causality], variability_names[v->variability]);
         else if (!initial_ok(v->causality, v->variability, v->initial))
-            problem(f, "%s: initial %s is not allowed for causality %s, variability %s", vn,
-                    initial_names[v->initial], causality_names[v->causality],
-                    variability_names[v->variability]);
+            fmi_problem(f, "%s: initial %s is not allowed for causality %s, variability %s", vn,
+                        initial_names[v->initial], causality_names[v->causality],
+                        variability_names[v->variability]);
         if (v->variability == FMU3_CONTINUOUS && !is_float(v->type))
-            problem(f, "%s: a %s variable cannot be continuous", vn, fmu3_type_name(v->type));
+            fmi_problem(f, "%s: a %s variable cannot be continuous", vn, fmu3_type_name(v->type));
         if (v->type == FMU3_CLOCK
             && (v->variability != FMU3_DISCRETE
                 || !(v->causality == FMU3_INPUT || v->causality == FMU3_OUTPUT
                      || v->causality == FMU3_LOCAL)))
-            problem(f, "Clock %s must be a discrete input, output or local", vn);
+            fmi_problem(f, "Clock %s must be a discrete input, output or local", vn);
         if (v->causality == FMU3_INDEPENDENT) {
             nindep++;
             if (!is_float(v->type))
-                problem(f, "independent %s is not a float", vn);
+                fmi_problem(f, "independent %s is not a float", vn);
             if (v->initial != FMU3_INITIAL_NONE)
-                problem(f, "independent %s has an initial attribute", vn);
+                fmi_problem(f, "independent %s has an initial attribute", vn);
         }
         check_start(md, i, f);
         if (v->unit && !unit_known(md, v->unit))
-            problem(f, "%s: unit \"%s\" not in UnitDefinitions", vn, v->unit);
+            fmi_problem(f, "%s: unit \"%s\" not in UnitDefinitions", vn, v->unit);
         if (v->declared_type) {
             const fmu3_type_def *t = type_def(md, v->declared_type);
             if (!t)
-                problem(f, "%s: declaredType \"%s\" not in TypeDefinitions", vn, v->declared_type);
+                fmi_problem(f, "%s: declaredType \"%s\" not in TypeDefinitions", vn,
+                            v->declared_type);
             else if (t->type != v->type)
-                problem(f, "%s: a %s variable with declaredType %s, a %sType", vn,
-                        fmu3_type_name(v->type), v->declared_type, fmu3_type_name(t->type));
+                fmi_problem(f, "%s: a %s variable with declaredType %s, a %sType", vn,
+                            fmu3_type_name(v->type), v->declared_type, fmu3_type_name(t->type));
         } else if (v->type == FMU3_ENUMERATION)
-            problem(f, "Enumeration %s has no declaredType", vn);
+            fmi_problem(f, "Enumeration %s has no declaredType", vn);
         if (v->has_derivative) {
             int s = v->derivative_ok ? fmu3_md_index_of_vr(md, v->derivative) : -1;
             if (s < 0)
-                problem(f, "%s: derivative names no variable's value reference", vn);
+                fmi_problem(f, "%s: derivative names no variable's value reference", vn);
             else if (!is_float(md->vars[s].type) || md->vars[s].variability != FMU3_CONTINUOUS)
-                problem(f, "%s: derivative of %s, which is not a continuous float", vn,
-                        var_name(md, (size_t)s));
+                fmi_problem(f, "%s: derivative of %s, which is not a continuous float", vn,
+                            var_name(md, (size_t)s));
             if (v->variability != FMU3_CONTINUOUS)
-                problem(f, "derivative %s is not continuous", vn);
+                fmi_problem(f, "derivative %s is not continuous", vn);
         }
     }
     if (nindep != 1)
-        problem(f, "%zu independent variables (exactly one is required)", nindep);
+        fmi_problem(f, "%zu independent variables (exactly one is required)", nindep);
 }
 
 /* Per variable (0-based): listed in a ModelStructure list; vrs checked, duplicates reported. */
 static unsigned char *mark_list(const fmu3_md *md, const fmu3_unknown *u, size_t n,
-                                const char *what, int initial, findings *f)
+                                const char *what, int initial, fmi_findings *f)
 {
     unsigned char *in = calloc(md->nvars + 1, 1);
     if (!in)
@@ -1286,25 +1113,25 @@ static unsigned char *mark_list(const fmu3_md *md, const fmu3_unknown *u, size_t
         int i = u[k].has_vr ? fmu3_md_index_of_vr(md, u[k].vr) : -1;
         if (i < 0) {
             if (u[k].has_vr)
-                problem(f, "%s %zu: valueReference %u names no variable", what, k + 1, u[k].vr);
+                fmi_problem(f, "%s %zu: valueReference %u names no variable", what, k + 1, u[k].vr);
             else
-                problem(f, "%s %zu: no valueReference", what, k + 1);
+                fmi_problem(f, "%s %zu: no valueReference", what, k + 1);
             continue;
         }
         if (in[i])
-            problem(f, "%s: %s listed twice", what, var_name(md, (size_t)i));
+            fmi_problem(f, "%s: %s listed twice", what, var_name(md, (size_t)i));
         in[i] = 1;
         if (u[k].kinds_given) {
             if (!u[k].deps_given || u[k].nkinds != u[k].ndeps + u[k].nbad_deps)
-                problem(f, "%s: %s has %zu dependenciesKind for %zu dependencies", what,
-                        var_name(md, (size_t)i), u[k].nkinds, u[k].ndeps + u[k].nbad_deps);
+                fmi_problem(f, "%s: %s has %zu dependenciesKind for %zu dependencies", what,
+                            var_name(md, (size_t)i), u[k].nkinds, u[k].ndeps + u[k].nbad_deps);
             for (size_t j = 0; j < u[k].nkinds; j++) {
                 fmu3_dep_kind dk = u[k].kinds[j];
                 if (dk == FMU3_DEP_BAD
                     || (initial && dk != FMU3_DEP_DEPENDENT && dk != FMU3_DEP_CONSTANT)
                     || (dk != FMU3_DEP_DEPENDENT && !is_float(md->vars[i].type))) {
-                    problem(f, "%s: %s: dependenciesKind %zu not allowed here", what,
-                            var_name(md, (size_t)i), j + 1);
+                    fmi_problem(f, "%s: %s: dependenciesKind %zu not allowed here", what,
+                                var_name(md, (size_t)i), j + 1);
                     break;
                 }
             }
@@ -1316,19 +1143,19 @@ static unsigned char *mark_list(const fmu3_md *md, const fmu3_unknown *u, size_t
 /* Dependencies: every one a variable and a known (initial: of Initialization Mode). */
 static void check_dependencies(const fmu3_md *md, const fmu3_unknown *u, size_t n, const char *what,
                                const unsigned char *state, const unsigned char *clocked,
-                               int initial, findings *f)
+                               int initial, fmi_findings *f)
 {
     for (size_t k = 0; k < n; k++) {
         int ui = u[k].has_vr ? fmu3_md_index_of_vr(md, u[k].vr) : -1;
         const char *un = ui >= 0 ? var_name(md, (size_t)ui) : "?";
         if (u[k].nbad_deps)
-            problem(f, "%s: %s: %zu dependencies are no value references", what, un,
-                    u[k].nbad_deps);
+            fmi_problem(f, "%s: %s: %zu dependencies are no value references", what, un,
+                        u[k].nbad_deps);
         for (size_t j = 0; j < u[k].ndeps; j++) {
             int d = fmu3_md_index_of_vr(md, u[k].deps[j]);
             if (d < 0) {
-                problem(f, "%s: %s depends on value reference %u, which names no variable", what,
-                        un, u[k].deps[j]);
+                fmi_problem(f, "%s: %s depends on value reference %u, which names no variable",
+                            what, un, u[k].deps[j]);
                 continue;
             }
             const fmu3_var *v = &md->vars[d];
@@ -1339,23 +1166,23 @@ static void check_dependencies(const fmu3_md *md, const fmu3_unknown *u, size_t 
                 known |= state[d] || clocked[d] || v->causality == FMU3_PARAMETER
                          || v->causality == FMU3_STRUCTURAL_PARAMETER;
             if (!known)
-                problem(f, "%s: %s depends on %s, which is not a known%s", what, un,
-                        var_name(md, (size_t)d), initial ? " of Initialization Mode" : "");
+                fmi_problem(f, "%s: %s depends on %s, which is not a known%s", what, un,
+                            var_name(md, (size_t)d), initial ? " of Initialization Mode" : "");
         }
     }
 }
 
-static void check_structure(const fmu3_md *md, findings *f)
+static void check_structure(const fmu3_md *md, fmi_findings *f)
 {
     size_t n = md->nvars;
     if (md->nstructure_other)
-        problem(f,
-                "%zu children of ModelStructure are none of Output, "
-                "ContinuousStateDerivative, ClockedState, InitialUnknown, EventIndicator",
-                md->nstructure_other);
+        fmi_problem(f,
+                    "%zu children of ModelStructure are none of Output, "
+                    "ContinuousStateDerivative, ClockedState, InitialUnknown, EventIndicator",
+                    md->nstructure_other);
     if (md->structure_order_bad)
-        problem(f, "ModelStructure's elements are not in the order Output, "
-                   "ContinuousStateDerivative, ClockedState, InitialUnknown, EventIndicator");
+        fmi_problem(f, "ModelStructure's elements are not in the order Output, "
+                       "ContinuousStateDerivative, ClockedState, InitialUnknown, EventIndicator");
     unsigned char *out = mark_list(md, md->outputs, md->noutputs, "Output", 0, f);
     unsigned char *der =
         mark_list(md, md->derivatives, md->nderivatives, "ContinuousStateDerivative", 0, f);
@@ -1367,7 +1194,7 @@ static void check_structure(const fmu3_md *md, findings *f)
         mark_list(md, md->event_indicators, md->nevent_indicators, "EventIndicator", 0, f);
     unsigned char *state = calloc(n + 1, 1);
     if (!out || !der || !clk || !ini || !evi || !state) {
-        problem(f, "out of memory");
+        fmi_problem(f, "out of memory");
         goto done;
     }
     /* the states: what the listed derivatives are derivatives of */
@@ -1376,57 +1203,59 @@ static void check_structure(const fmu3_md *md, findings *f)
         if (!der[i])
             continue;
         if (!v->has_derivative) {
-            problem(f, "ContinuousStateDerivative %s has no derivative attribute", var_name(md, i));
+            fmi_problem(f, "ContinuousStateDerivative %s has no derivative attribute",
+                        var_name(md, i));
             continue;
         }
         if (!is_float(v->type) || v->variability != FMU3_CONTINUOUS)
-            problem(f, "ContinuousStateDerivative %s is not a continuous float", var_name(md, i));
+            fmi_problem(f, "ContinuousStateDerivative %s is not a continuous float",
+                        var_name(md, i));
         int s = v->derivative_ok ? fmu3_md_index_of_vr(md, v->derivative) : -1;
         if (s < 0)
             continue; /* reported with the variable */
         if (state[s])
-            problem(f, "state %s has two ContinuousStateDerivatives", var_name(md, (size_t)s));
+            fmi_problem(f, "state %s has two ContinuousStateDerivatives", var_name(md, (size_t)s));
         state[s] = 1;
         const fmu3_var *sv = &md->vars[s];
         if (sv->causality != FMU3_LOCAL && sv->causality != FMU3_OUTPUT)
-            problem(f, "state %s has causality %s (local or output required)",
-                    var_name(md, (size_t)s), fmu3_causality_name(sv->causality));
+            fmi_problem(f, "state %s has causality %s (local or output required)",
+                        var_name(md, (size_t)s), fmu3_causality_name(sv->causality));
     }
     for (size_t i = 0; i < n; i++) {
         const fmu3_var *v = &md->vars[i];
         const char *vn = var_name(md, i);
         int is_out = v->causality == FMU3_OUTPUT;
         if (is_out && !out[i])
-            problem(f, "output %s is not listed as Output", vn);
+            fmi_problem(f, "output %s is not listed as Output", vn);
         if (!is_out && out[i])
-            problem(f, "Output lists %s, which is not an output", vn);
+            fmi_problem(f, "Output lists %s, which is not an output", vn);
         if (v->has_derivative && !der[i])
-            problem(f, "%s has a derivative attribute but is no ContinuousStateDerivative (ours)",
-                    vn);
+            fmi_problem(
+                f, "%s has a derivative attribute but is no ContinuousStateDerivative (ours)", vn);
         if (evi[i]) {
             if (!is_float(v->type) || v->variability != FMU3_CONTINUOUS)
-                problem(f, "EventIndicator %s is not a continuous float", vn);
+                fmi_problem(f, "EventIndicator %s is not a continuous float", vn);
             if (v->causality != FMU3_LOCAL && v->causality != FMU3_OUTPUT)
-                problem(f, "EventIndicator %s has causality %s (local or output required)", vn,
-                        fmu3_causality_name(v->causality));
+                fmi_problem(f, "EventIndicator %s has causality %s (local or output required)", vn,
+                            fmu3_causality_name(v->causality));
         }
         if (clk[i]
             && (v->variability != FMU3_DISCRETE || !v->has_clocks || !v->has_previous
                 || v->type == FMU3_CLOCK))
-            problem(f, "ClockedState %s is not a discrete clocked variable with previous", vn);
+            fmi_problem(f, "ClockedState %s is not a discrete clocked variable with previous", vn);
         fmu3_initial e = fmu3_initial_effective(v);
         int ac = e == FMU3_APPROX || e == FMU3_CALCULATED;
         int need = (is_out && !v->has_clocks && ac) || v->causality == FMU3_CALCULATED_PARAMETER
                    || ((state[i] || der[i]) && ac);
         if (need && !ini[i])
-            problem(f, "InitialUnknown lacks %s (%s, initial %s)", vn,
-                    fmu3_causality_name(v->causality), initial_names[e]);
+            fmi_problem(f, "InitialUnknown lacks %s (%s, initial %s)", vn,
+                        fmu3_causality_name(v->causality), initial_names[e]);
         if (!need && ini[i] && !(v->has_clocks))
-            problem(f,
-                    "InitialUnknown lists %s, which is not an unknown of Initialization Mode "
-                    "(%s, initial %s%s)",
-                    vn, fmu3_causality_name(v->causality), initial_names[e],
-                    evi[i] ? ", an event indicator" : "");
+            fmi_problem(f,
+                        "InitialUnknown lists %s, which is not an unknown of Initialization Mode "
+                        "(%s, initial %s%s)",
+                        vn, fmu3_causality_name(v->causality), initial_names[e],
+                        evi[i] ? ", an event indicator" : "");
     }
     check_dependencies(md, md->outputs, md->noutputs, "Output", state, clk, 0, f);
     check_dependencies(md, md->derivatives, md->nderivatives, "ContinuousStateDerivative", state,
@@ -1446,7 +1275,7 @@ done:
 
 int fmu3_md_check(const fmu3_md *md, char *err, size_t errsize)
 {
-    findings f = {err, errsize, 0, 0};
+    fmi_findings f = {err, errsize, 0, 0};
     if (err && errsize)
         err[0] = '\0';
     check_header(md, &f);
@@ -1454,135 +1283,6 @@ int fmu3_md_check(const fmu3_md *md, char *err, size_t errsize)
     check_variables(md, &f);
     check_structure(md, &f);
     return f.count ? -1 : 0;
-}
-
-/* ---- files: the archive unpacked, the directory removed ----------------------------------- */
-
-/* Removes a directory and everything below it (no symbolic links are followed). */
-static void remove_dir(const char *path)
-{
-    DIR *d = opendir(path);
-    if (d) {
-        struct dirent *e;
-        while ((e = readdir(d))) {
-            if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-                continue;
-            size_t n = strlen(path) + strlen(e->d_name) + 2;
-            char *p = malloc(n);
-            if (!p)
-                continue;
-            snprintf(p, n, "%s/%s", path, e->d_name);
-            struct stat st;
-            if (!lstat(p, &st) && S_ISDIR(st.st_mode))
-                remove_dir(p);
-            else
-                unlink(p);
-            free(p);
-        }
-        closedir(d);
-    }
-    rmdir(path);
-}
-
-/* Creates every directory on the way to (not including) the last component of path. */
-static int make_parents(char *path)
-{
-    for (char *p = strchr(path + 1, '/'); p; p = strchr(p + 1, '/')) {
-        *p = '\0';
-        int rc = mkdir(path, 0700);
-        int e = errno;
-        *p = '/';
-        if (rc && e != EEXIST)
-            return -1;
-    }
-    return 0;
-}
-
-/* An archive member's name is relative and has no ".." component. */
-static int member_ok(const char *name)
-{
-    if (!name[0] || name[0] == '/' || strchr(name, '\\'))
-        return 0;
-    for (const char *p = name; *p;) {
-        size_t len = strcspn(p, "/");
-        if (len == 2 && p[0] == '.' && p[1] == '.')
-            return 0;
-        p += len;
-        if (*p == '/')
-            p++;
-    }
-    return 1;
-}
-
-static int extract_current(unzFile z, const char *path, char *buf, unsigned bufsize)
-{
-    FILE *out = fopen(path, "wb");
-    if (!out)
-        return -1;
-    if (unzOpenCurrentFile(z) != UNZ_OK) {
-        fclose(out);
-        return -1;
-    }
-    int n, failed = 0;
-    while ((n = unzReadCurrentFile(z, buf, bufsize)) > 0)
-        failed |= fwrite(buf, 1, (size_t)n, out) != (size_t)n;
-    failed |= n < 0;
-    failed |= unzCloseCurrentFile(z) != UNZ_OK; /* the CRC */
-    failed |= fclose(out) != 0;
-    return failed ? -1 : 0;
-}
-
-static int unpack(const char *zip, const char *dir, char *err, size_t errsize)
-{
-    unzFile z = unzOpen64(zip);
-    if (!z) {
-        say(err, errsize, "%s: not a zip archive (or unreadable)", zip);
-        return -1;
-    }
-    unz_global_info64 gi;
-    const unsigned bufsize = 1u << 16;
-    char *buf = malloc(bufsize);
-    int rc = buf && unzGetGlobalInfo64(z, &gi) == UNZ_OK ? 0 : -1;
-    if (rc)
-        say(err, errsize, "%s: cannot read the zip directory", zip);
-    for (ZPOS64_T k = 0; !rc && k < gi.number_entry; k++) {
-        if (k && unzGoToNextFile(z) != UNZ_OK) {
-            say(err, errsize, "%s: entry %llu unreadable", zip, (unsigned long long)k + 1);
-            rc = -1;
-            break;
-        }
-        char name[1024];
-        unz_file_info64 fi;
-        if (unzGetCurrentFileInfo64(z, &fi, name, sizeof name, NULL, 0, NULL, 0) != UNZ_OK) {
-            say(err, errsize, "%s: entry %llu unreadable", zip, (unsigned long long)k + 1);
-            rc = -1;
-            break;
-        }
-        if (!member_ok(name)) {
-            say(err, errsize, "%s: member \"%s\" would leave the directory", zip, name);
-            rc = -1;
-            break;
-        }
-        size_t n = strlen(dir) + strlen(name) + 2;
-        char *path = malloc(n);
-        if (!path) {
-            rc = -1;
-            break;
-        }
-        snprintf(path, n, "%s/%s", dir, name);
-        size_t len = strlen(path);
-        int is_dir = path[len - 1] == '/';
-        if (make_parents(path)
-            || (is_dir ? (mkdir(path, 0700) && errno != EEXIST)
-                       : extract_current(z, path, buf, bufsize))) {
-            say(err, errsize, "%s: cannot extract %s", zip, name);
-            rc = -1;
-        }
-        free(path);
-    }
-    unzClose(z);
-    free(buf);
-    return rc;
 }
 
 /* ---- the FMU ------------------------------------------------------------------------------ */
@@ -1595,7 +1295,7 @@ void fmu3_close(fmu3_t *fmu)
         dlclose(fmu->library);
     fmu3_md_free(&fmu->md);
     if (fmu->dir)
-        remove_dir(fmu->dir);
+        fmi_remove_tree(fmu->dir);
     free(fmu->dir);
     free(fmu->resource_path);
     free(fmu->library_path);
@@ -1628,7 +1328,7 @@ static int find_functions(fmu3_t *fmu, char *err, size_t errsize)
     FMU3_SE_FUNCTIONS(FMU3_FIND_)
 #undef FMU3_FIND_
     if (len) {
-        say(err, errsize, "%s lacks:%s", fmu->library_path, missing);
+        fmi_seterr(err, errsize, "%s lacks:%s", fmu->library_path, missing);
         return -1;
     }
     return 0;
@@ -1653,26 +1353,15 @@ size_t fmu3_count_missing(const fmu3_t *fmu, char *buf, size_t size)
 int fmu3_open(const char *fmu_path, fmu3_t **out, char *err, size_t errsize)
 {
     *out = NULL;
-    say(err, errsize, "%s", "");
+    fmi_seterr(err, errsize, "%s", "");
     fmu3_t *fmu = calloc(1, sizeof *fmu);
-    const char *tmp = getenv("TMPDIR");
-    char templ[PATH_MAX], real[PATH_MAX];
-    snprintf(templ, sizeof templ, "%s/shimmy_fmu3.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!fmu || !mkdtemp(templ)) {
-        say(err, errsize, "no temporary directory: %s", strerror(errno));
-        free(fmu);
+    if (!fmu) {
+        fmi_seterr(err, errsize, "%s: out of memory", fmu_path);
         return -1;
     }
-    if (!realpath(templ, real)) {
-        say(err, errsize, "realpath %s: %s", templ, strerror(errno));
-        remove_dir(templ);
-        free(fmu);
-        return -1;
-    }
-    fmu->dir = copy_text(real);
     char perr[512];
     char *md_path = NULL;
-    if (!fmu->dir || unpack(fmu_path, fmu->dir, err, errsize))
+    if (fmi_unpack_temp(fmu_path, "shimmy_fmu3", &fmu->dir, err, errsize))
         goto fail;
     size_t n = strlen(fmu->dir) + 64;
     md_path = malloc(n);
@@ -1680,19 +1369,20 @@ int fmu3_open(const char *fmu_path, fmu3_t **out, char *err, size_t errsize)
         goto fail;
     snprintf(md_path, n, "%s/modelDescription.xml", fmu->dir);
     if (fmu3_md_parse_file(md_path, &fmu->md, perr, sizeof perr)) {
-        say(err, errsize, "%s: %s", fmu_path, perr);
+        fmi_seterr(err, errsize, "%s: %s", fmu_path, perr);
         goto fail;
     }
     const fmu3_kind *k = fmu->md.cs.present ? &fmu->md.cs : fmu->md.me.present ? &fmu->md.me : NULL;
     const char *id = k ? k->model_identifier : NULL;
-    if (!c_identifier(id)) {
-        say(err, errsize, "%s: no usable modelIdentifier (ModelExchange or CoSimulation)",
-            fmu_path);
+    if (!fmi_c_identifier(id)) {
+        fmi_seterr(err, errsize, "%s: no usable modelIdentifier (ModelExchange or CoSimulation)",
+                   fmu_path);
         goto fail;
     }
     if (fmu->md.me.present && fmu->md.cs.present
         && (!fmu->md.me.model_identifier || strcmp(fmu->md.me.model_identifier, id))) {
-        say(err, errsize,
+        fmi_seterr(
+            err, errsize,
             "%s: ModelExchange and CoSimulation name different binaries (not supported here)",
             fmu_path);
         goto fail;
@@ -1704,12 +1394,9 @@ int fmu3_open(const char *fmu_path, fmu3_t **out, char *err, size_t errsize)
         goto fail;
     snprintf(fmu->library_path, n, "%s/binaries/x86_64-linux/%s.so", fmu->dir, id);
     snprintf(fmu->resource_path, n, "%s/resources/", fmu->dir);
-    fmu->library = dlopen(fmu->library_path, RTLD_NOW | RTLD_LOCAL);
-    if (!fmu->library) {
-        const char *e = dlerror();
-        say(err, errsize, "dlopen: %s", e ? e : fmu->library_path);
+    fmu->library = fmi_dlopen(fmu->library_path, err, errsize);
+    if (!fmu->library)
         goto fail;
-    }
     if (find_functions(fmu, err, errsize))
         goto fail;
     free(md_path);
@@ -1717,7 +1404,7 @@ int fmu3_open(const char *fmu_path, fmu3_t **out, char *err, size_t errsize)
     return 0;
 fail:
     if (err && errsize && !err[0])
-        say(err, errsize, "%s: out of memory", fmu_path);
+        fmi_seterr(err, errsize, "%s: out of memory", fmu_path);
     free(md_path);
     fmu3_close(fmu);
     return -1;
@@ -1748,21 +1435,14 @@ void fmu3_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String cate
     fmu3_log *log = env;
     if (!log)
         return;
-    log->count++;
-    if (status == fmi3Error || status == fmi3Fatal)
-        log->errors++;
-    log->last_status = status;
-    snprintf(log->last_category, sizeof log->last_category, "%s", category ? category : "");
-    snprintf(log->last, sizeof log->last, "%s", message ? message : "(null message)");
+    fmi_log_note(log, status, status == fmi3Error || status == fmi3Fatal, category, message);
     if (log->echo)
         fprintf(stderr, "  [fmu3 %d %s] %s\n", (int)status, log->last_category, log->last);
 }
 
 void fmu3_log_reset(fmu3_log *log)
 {
-    int echo = log->echo;
-    memset(log, 0, sizeof *log);
-    log->echo = echo;
+    fmi_log_reset(log);
 }
 
 fmi3Instance fmu3_instantiate_me(const fmu3_t *fmu, const char *name, fmu3_log *log)

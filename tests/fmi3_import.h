@@ -9,6 +9,7 @@
 
 #include <stddef.h>
 
+#include "fmi_common.h"
 #include "fmu/fmi3.h"
 
 /* ---- modelDescription.xml ---------------------------------------------------------------- */
@@ -264,14 +265,9 @@ fmi3ValueReference fmu3_vr(const fmu3_t *fmu, const char *name);
 
 /* ---- the logger: what the FMU said ------------------------------------------------------- */
 
-typedef struct {
-    int count;  /* messages received */
-    int errors; /* with status fmi3Error or fmi3Fatal */
-    int echo;   /* also print every message to stderr */
-    fmi3Status last_status;
-    char last_category[64];
-    char last[1024]; /* the last message */
-} fmu3_log;
+/* count, errors (status fmi3Error or fmi3Fatal), echo (also print every message to stderr),
+ * last_status (an fmi3Status), last_category, last (the last message). */
+typedef fmi_log fmu3_log;
 
 /* The logMessage callback: env is an fmu3_log. */
 void fmu3_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category,

@@ -34,117 +34,35 @@
  *    (inputs, states, the independent variable); those of InitialUnknowns knowns of the
  *    initialization mode (inputs, the independent variable, variables with initial exact). */
 #include "fmi_import.h"
+#include "fmi_common.h"
 
 #include <dlfcn.h>
 #include <errno.h>
-#include <ftw.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
-#include <minizip/unzip.h>
 
-/* ---- small helpers -------------------------------------------------------------------- */
-
-static char *dupstr(const char *s)
-{
-    if (!s)
-        return NULL;
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
-static void seterr(char *err, size_t errsize, const char *fmt, ...)
-{
-    if (!err || !errsize)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errsize, fmt, ap);
-    va_end(ap);
-}
-
-/* The attribute's value as a malloc'd string, NULL if absent. */
-static char *attr(xmlNode *n, const char *name)
-{
-    xmlChar *v = xmlGetProp(n, (const xmlChar *)name);
-    if (!v)
-        return NULL;
-    char *s = dupstr((const char *)v);
-    xmlFree(v);
-    return s;
-}
-
-static int is_elem(const xmlNode *n, const char *name)
-{
-    return n->type == XML_ELEMENT_NODE && strcmp((const char *)n->name, name) == 0;
-}
-
-/* Whole-string parses; 0 on success. */
-static int parse_double(const char *s, double *out)
-{
-    if (!s || !*s)
-        return -1;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    while (*end == ' ' || *end == '\t' || *end == '\n')
-        end++;
-    if (*end || end == s)
-        return -1;
-    *out = v;
-    return 0;
-}
-
-static int parse_ll(const char *s, long long *out)
-{
-    if (!s || !*s)
-        return -1;
-    char *end;
-    errno = 0;
-    long long v = strtoll(s, &end, 10);
-    while (*end == ' ' || *end == '\t' || *end == '\n')
-        end++;
-    if (*end || end == s || errno)
-        return -1;
-    *out = v;
-    return 0;
-}
-
-/* xs:boolean: 1 true, 0 false, -1 neither. */
-static int parse_bool(const char *s)
-{
-    if (!s)
-        return -1;
-    if (!strcmp(s, "true") || !strcmp(s, "1"))
-        return 1;
-    if (!strcmp(s, "false") || !strcmp(s, "0"))
-        return 0;
-    return -1;
-}
+/* ---- small helpers (the rest in fmi_common.c) ----------------------------------------- */
 
 static int bool_attr(xmlNode *n, const char *name)
 {
-    char *s = attr(n, name);
-    int b = parse_bool(s);
+    char *s = fmi_xml_attr(n, name);
+    int b = fmi_read_bool(s);
     free(s);
     return b == 1;
 }
 
 static int double_attr(xmlNode *n, const char *name, double *out)
 {
-    char *s = attr(n, name);
-    int rc = s ? parse_double(s, out) : -1;
+    char *s = fmi_xml_attr(n, name);
+    int rc = s ? fmi_read_double(s, out) : -1;
     free(s);
     return rc == 0;
 }
@@ -158,19 +76,9 @@ const char *fmu_type_name(fmu_type t)
 static fmu_type type_of(const xmlNode *n)
 {
     for (int t = 0; t < FMU_NTYPES; t++)
-        if (is_elem(n, fmu_type_name((fmu_type)t)))
+        if (fmi_xml_is(n, fmu_type_name((fmu_type)t)))
             return (fmu_type)t;
     return FMU_NTYPES;
-}
-
-static int lookup(const char *s, const char *const *names, int n, int absent, int bad)
-{
-    if (!s)
-        return absent;
-    for (int i = 0; i < n; i++)
-        if (!strcmp(s, names[i]))
-            return i;
-    return bad;
 }
 
 static const char *const causality_names[] = {"parameter", "calculatedParameter", "input", "output",
@@ -184,7 +92,7 @@ static const char *const initial_names[] = {"(none)", "exact", "approx", "calcul
 static void parse_kind(xmlNode *n, fmu_kind *k, int cs)
 {
     k->present = 1;
-    k->model_identifier = attr(n, "modelIdentifier");
+    k->model_identifier = fmi_xml_attr(n, "modelIdentifier");
     k->can_get_and_set_fmu_state = bool_attr(n, "canGetAndSetFMUstate");
     k->can_serialize_fmu_state = bool_attr(n, "canSerializeFMUstate");
     k->provides_directional_derivative = bool_attr(n, "providesDirectionalDerivative");
@@ -194,38 +102,29 @@ static void parse_kind(xmlNode *n, fmu_kind *k, int cs)
             bool_attr(n, "canHandleVariableCommunicationStepSize");
 }
 
-static size_t count_elems(xmlNode *parent, const char *name)
-{
-    size_t n = 0;
-    for (xmlNode *c = parent->children; c; c = c->next)
-        if (is_elem(c, name))
-            n++;
-    return n;
-}
-
 static int parse_units(xmlNode *n, fmu_md *md)
 {
-    size_t cnt = count_elems(n, "Unit");
+    size_t cnt = fmi_xml_count(n, "Unit");
     md->units = calloc(cnt ? cnt : 1, sizeof *md->units);
     if (!md->units)
         return -1;
     for (xmlNode *c = n->children; c; c = c->next)
-        if (is_elem(c, "Unit"))
-            md->units[md->nunits++] = attr(c, "name");
+        if (fmi_xml_is(c, "Unit"))
+            md->units[md->nunits++] = fmi_xml_attr(c, "name");
     return 0;
 }
 
 static int parse_types(xmlNode *n, fmu_md *md)
 {
-    size_t cnt = count_elems(n, "SimpleType");
+    size_t cnt = fmi_xml_count(n, "SimpleType");
     md->types = calloc(cnt ? cnt : 1, sizeof *md->types);
     if (!md->types)
         return -1;
     for (xmlNode *c = n->children; c; c = c->next) {
-        if (!is_elem(c, "SimpleType"))
+        if (!fmi_xml_is(c, "SimpleType"))
             continue;
         fmu_simple_type *st = &md->types[md->ntypes++];
-        st->name = attr(c, "name");
+        st->name = fmi_xml_attr(c, "name");
         st->type = FMU_NTYPES;
         for (xmlNode *e = c->children; e; e = e->next) {
             fmu_type t = type_of(e);
@@ -233,20 +132,20 @@ static int parse_types(xmlNode *n, fmu_md *md)
                 continue;
             st->type = t;
             if (t == FMU_REAL)
-                st->unit = attr(e, "unit");
+                st->unit = fmi_xml_attr(e, "unit");
             if (t == FMU_ENUMERATION) {
-                size_t ni = count_elems(e, "Item");
+                size_t ni = fmi_xml_count(e, "Item");
                 st->items = calloc(ni ? ni : 1, sizeof *st->items);
                 if (!st->items)
                     return -1;
                 for (xmlNode *it = e->children; it; it = it->next) {
-                    if (!is_elem(it, "Item"))
+                    if (!fmi_xml_is(it, "Item"))
                         continue;
                     fmu_enum_item *item = &st->items[st->nitems++];
-                    item->name = attr(it, "name");
-                    item->description = attr(it, "description");
-                    char *v = attr(it, "value");
-                    if (parse_ll(v, &item->value))
+                    item->name = fmi_xml_attr(it, "name");
+                    item->description = fmi_xml_attr(it, "description");
+                    char *v = fmi_xml_attr(it, "value");
+                    if (fmi_read_ll(v, &item->value))
                         item->value = LLONG_MIN; /* the checker reports it */
                     free(v);
                 }
@@ -258,32 +157,33 @@ static int parse_types(xmlNode *n, fmu_md *md)
 
 static int parse_variables(xmlNode *n, fmu_md *md, char *err, size_t errsize)
 {
-    size_t cnt = count_elems(n, "ScalarVariable");
+    size_t cnt = fmi_xml_count(n, "ScalarVariable");
     md->vars = calloc(cnt ? cnt : 1, sizeof *md->vars);
     if (!md->vars)
         return -1;
     for (xmlNode *c = n->children; c; c = c->next) {
-        if (!is_elem(c, "ScalarVariable"))
+        if (!fmi_xml_is(c, "ScalarVariable"))
             continue;
         fmu_var *v = &md->vars[md->nvars++];
-        v->name = attr(c, "name");
-        v->description = attr(c, "description");
-        char *s = attr(c, "valueReference");
+        v->name = fmi_xml_attr(c, "name");
+        v->description = fmi_xml_attr(c, "description");
+        char *s = fmi_xml_attr(c, "valueReference");
         long long vr;
-        if (s && !parse_ll(s, &vr) && vr >= 0 && vr <= (long long)0xffffffffu) {
+        if (s && !fmi_read_ll(s, &vr) && vr >= 0 && vr <= (long long)0xffffffffu) {
             v->vr = (fmi2ValueReference)vr;
             v->has_vr = 1;
         }
         free(s);
-        s = attr(c, "causality");
-        v->causality = (fmu_causality)lookup(s, causality_names, 6, FMU_LOCAL, FMU_CAUSALITY_BAD);
+        s = fmi_xml_attr(c, "causality");
+        v->causality =
+            (fmu_causality)fmi_lookup(s, causality_names, 6, FMU_LOCAL, FMU_CAUSALITY_BAD);
         free(s);
-        s = attr(c, "variability");
-        v->variability =
-            (fmu_variability)lookup(s, variability_names, 5, FMU_CONTINUOUS, FMU_VARIABILITY_BAD);
+        s = fmi_xml_attr(c, "variability");
+        v->variability = (fmu_variability)fmi_lookup(s, variability_names, 5, FMU_CONTINUOUS,
+                                                     FMU_VARIABILITY_BAD);
         free(s);
-        s = attr(c, "initial");
-        v->initial = (fmu_initial)lookup(s, initial_names + 1, 3, -1, FMU_INITIAL_BAD - 1) + 1;
+        s = fmi_xml_attr(c, "initial");
+        v->initial = (fmu_initial)fmi_lookup(s, initial_names + 1, 3, -1, FMU_INITIAL_BAD - 1) + 1;
         free(s);
         v->type = FMU_NTYPES;
         int ntype = 0;
@@ -292,25 +192,26 @@ static int parse_variables(xmlNode *n, fmu_md *md, char *err, size_t errsize)
             if (t == FMU_NTYPES)
                 continue;
             if (ntype++) {
-                seterr(err, errsize, "variable %s: more than one type element",
-                       v->name ? v->name : "?");
+                fmi_seterr(err, errsize, "variable %s: more than one type element",
+                           v->name ? v->name : "?");
                 return -1;
             }
             v->type = t;
-            v->start = attr(e, "start");
-            v->declared_type = attr(e, "declaredType");
+            v->start = fmi_xml_attr(e, "start");
+            v->declared_type = fmi_xml_attr(e, "declaredType");
             if (t == FMU_REAL) {
-                v->unit = attr(e, "unit");
-                char *d = attr(e, "derivative");
+                v->unit = fmi_xml_attr(e, "unit");
+                char *d = fmi_xml_attr(e, "derivative");
                 long long di;
                 if (d)
-                    v->derivative = (!parse_ll(d, &di) && di > 0 && di <= INT_MAX) ? (int)di : -1;
+                    v->derivative =
+                        (!fmi_read_ll(d, &di) && di > 0 && di <= INT_MAX) ? (int)di : -1;
                 free(d);
             }
             if (v->start) {
                 if (t == FMU_BOOLEAN)
-                    v->start_real = parse_bool(v->start) == 1;
-                else if (t != FMU_STRING && parse_double(v->start, &v->start_real))
+                    v->start_real = fmi_read_bool(v->start) == 1;
+                else if (t != FMU_STRING && fmi_read_double(v->start, &v->start_real))
                     v->start_real = NAN;
             }
         }
@@ -371,19 +272,19 @@ static size_t count_words(const char *s)
 
 static int parse_unknowns(xmlNode *n, fmu_unknown **list, size_t *count)
 {
-    size_t cnt = count_elems(n, "Unknown");
+    size_t cnt = fmi_xml_count(n, "Unknown");
     *list = calloc(cnt ? cnt : 1, sizeof **list);
     if (!*list)
         return -1;
     for (xmlNode *c = n->children; c; c = c->next) {
-        if (!is_elem(c, "Unknown"))
+        if (!fmi_xml_is(c, "Unknown"))
             continue;
         fmu_unknown *u = &(*list)[(*count)++];
-        char *s = attr(c, "index");
+        char *s = fmi_xml_attr(c, "index");
         long long idx;
-        u->index = (s && !parse_ll(s, &idx) && idx > 0 && idx <= INT_MAX) ? (int)idx : 0;
+        u->index = (s && !fmi_read_ll(s, &idx) && idx > 0 && idx <= INT_MAX) ? (int)idx : 0;
         free(s);
-        s = attr(c, "dependencies");
+        s = fmi_xml_attr(c, "dependencies");
         if (s) {
             u->deps_given = 1;
             if (parse_index_list(s, &u->deps, &u->ndeps)) {
@@ -392,7 +293,7 @@ static int parse_unknowns(xmlNode *n, fmu_unknown **list, size_t *count)
             }
         }
         free(s);
-        s = attr(c, "dependenciesKind");
+        s = fmi_xml_attr(c, "dependenciesKind");
         if (s) {
             u->kinds_given = 1;
             u->nkinds = count_words(s);
@@ -406,11 +307,11 @@ static int parse_structure(xmlNode *n, fmu_md *md)
 {
     for (xmlNode *c = n->children; c; c = c->next) {
         int rc = 0;
-        if (is_elem(c, "Outputs"))
+        if (fmi_xml_is(c, "Outputs"))
             rc = parse_unknowns(c, &md->outputs, &md->noutputs);
-        else if (is_elem(c, "Derivatives"))
+        else if (fmi_xml_is(c, "Derivatives"))
             rc = parse_unknowns(c, &md->derivatives, &md->nderivatives);
-        else if (is_elem(c, "InitialUnknowns"))
+        else if (fmi_xml_is(c, "InitialUnknowns"))
             rc = parse_unknowns(c, &md->initial_unknowns, &md->ninitial_unknowns);
         if (rc)
             return rc;
@@ -421,64 +322,62 @@ static int parse_structure(xmlNode *n, fmu_md *md)
 static int parse_doc(xmlDoc *doc, fmu_md *md, char *err, size_t errsize)
 {
     xmlNode *root = xmlDocGetRootElement(doc);
-    if (!root || !is_elem(root, "fmiModelDescription")) {
-        seterr(err, errsize, "the root element is not fmiModelDescription");
+    if (!root || !fmi_xml_is(root, "fmiModelDescription")) {
+        fmi_seterr(err, errsize, "the root element is not fmiModelDescription");
         return -1;
     }
-    md->fmi_version = attr(root, "fmiVersion");
-    md->model_name = attr(root, "modelName");
-    md->guid = attr(root, "guid");
-    md->variable_naming_convention = attr(root, "variableNamingConvention");
-    md->number_of_event_indicators_text = attr(root, "numberOfEventIndicators");
+    md->fmi_version = fmi_xml_attr(root, "fmiVersion");
+    md->model_name = fmi_xml_attr(root, "modelName");
+    md->guid = fmi_xml_attr(root, "guid");
+    md->variable_naming_convention = fmi_xml_attr(root, "variableNamingConvention");
+    md->number_of_event_indicators_text = fmi_xml_attr(root, "numberOfEventIndicators");
     long long nei;
-    if (md->number_of_event_indicators_text && !parse_ll(md->number_of_event_indicators_text, &nei)
-        && nei >= 0 && nei <= INT_MAX)
+    if (md->number_of_event_indicators_text
+        && !fmi_read_ll(md->number_of_event_indicators_text, &nei) && nei >= 0 && nei <= INT_MAX)
         md->number_of_event_indicators = (int)nei;
     int seen_vars = 0;
     for (xmlNode *c = root->children; c; c = c->next) {
         int rc = 0;
-        if (is_elem(c, "ModelExchange"))
+        if (fmi_xml_is(c, "ModelExchange"))
             parse_kind(c, &md->me, 0);
-        else if (is_elem(c, "CoSimulation"))
+        else if (fmi_xml_is(c, "CoSimulation"))
             parse_kind(c, &md->cs, 1);
-        else if (is_elem(c, "UnitDefinitions"))
+        else if (fmi_xml_is(c, "UnitDefinitions"))
             rc = parse_units(c, md);
-        else if (is_elem(c, "TypeDefinitions"))
+        else if (fmi_xml_is(c, "TypeDefinitions"))
             rc = parse_types(c, md);
-        else if (is_elem(c, "DefaultExperiment")) {
+        else if (fmi_xml_is(c, "DefaultExperiment")) {
             md->has_default_experiment = 1;
             md->de_has_start = double_attr(c, "startTime", &md->de_start);
             md->de_has_stop = double_attr(c, "stopTime", &md->de_stop);
             md->de_has_tolerance = double_attr(c, "tolerance", &md->de_tolerance);
             md->de_has_step = double_attr(c, "stepSize", &md->de_step);
-        } else if (is_elem(c, "ModelVariables")) {
+        } else if (fmi_xml_is(c, "ModelVariables")) {
             seen_vars = 1;
             rc = parse_variables(c, md, err, errsize);
             if (rc && err && !*err)
-                seterr(err, errsize, "out of memory");
-        } else if (is_elem(c, "ModelStructure"))
+                fmi_seterr(err, errsize, "out of memory");
+        } else if (fmi_xml_is(c, "ModelStructure"))
             rc = parse_structure(c, md);
         if (rc) {
             if (err && !*err)
-                seterr(err, errsize, "out of memory reading the description");
+                fmi_seterr(err, errsize, "out of memory reading the description");
             return -1;
         }
     }
     if (!seen_vars) {
-        seterr(err, errsize, "no ModelVariables element");
+        fmi_seterr(err, errsize, "no ModelVariables element");
         return -1;
     }
     return 0;
 }
 
+/* The document (NULL: fmi_xml_read said why) into *md; it is freed. */
 static int parse_common(xmlDoc *doc, fmu_md *md, char *err, size_t errsize)
 {
-    if (!doc) {
-        const xmlError *e = xmlGetLastError();
-        seterr(err, errsize, "modelDescription.xml is not well-formed XML: %s",
-               e && e->message ? e->message : "?");
+    memset(md, 0, sizeof *md);
+    if (!doc)
         return -1;
-    }
     int rc = parse_doc(doc, md, err, errsize);
     xmlFreeDoc(doc);
     if (rc)
@@ -488,26 +387,12 @@ static int parse_common(xmlDoc *doc, fmu_md *md, char *err, size_t errsize)
 
 int fmu_md_parse_file(const char *path, fmu_md *md, char *err, size_t errsize)
 {
-    memset(md, 0, sizeof *md);
-    if (err && errsize)
-        err[0] = '\0';
-    xmlDoc *doc =
-        xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
-    return parse_common(doc, md, err, errsize);
+    return parse_common(fmi_xml_read(path, NULL, 0, err, errsize), md, err, errsize);
 }
 
 int fmu_md_parse_memory(const char *xml, size_t len, fmu_md *md, char *err, size_t errsize)
 {
-    memset(md, 0, sizeof *md);
-    if (err && errsize)
-        err[0] = '\0';
-    if (len > INT_MAX) {
-        seterr(err, errsize, "description too large");
-        return -1;
-    }
-    xmlDoc *doc = xmlReadMemory(xml, (int)len, "modelDescription.xml", NULL,
-                                XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
-    return parse_common(doc, md, err, errsize);
+    return parse_common(fmi_xml_read(NULL, xml, len, err, errsize), md, err, errsize);
 }
 
 static void free_unknowns(fmu_unknown *u, size_t n)
@@ -559,34 +444,6 @@ void fmu_md_free(fmu_md *md)
 
 /* ---- the rules ------------------------------------------------------------------------- */
 
-typedef struct {
-    char *buf;
-    size_t size, len;
-    int problems;
-} report;
-
-static void problem(report *r, const char *fmt, ...)
-{
-    r->problems++;
-    if (!r->buf || !r->size || r->len + 1 >= r->size)
-        return;
-    if (r->len) {
-        int k = snprintf(r->buf + r->len, r->size - r->len, "; ");
-        r->len += k > 0 ? (size_t)k : 0;
-        if (r->len >= r->size) {
-            r->len = r->size - 1;
-            return;
-        }
-    }
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(r->buf + r->len, r->size - r->len, fmt, ap);
-    va_end(ap);
-    r->len += k > 0 ? (size_t)k : 0;
-    if (r->len >= r->size)
-        r->len = r->size - 1;
-}
-
 fmu_initial fmu_initial_effective(const fmu_var *v)
 {
     if (v->initial != FMU_INITIAL_NONE)
@@ -612,17 +469,6 @@ fmu_initial fmu_initial_effective(const fmu_var *v)
 static const char *vname(const fmu_md *md, size_t i)
 {
     return md->vars[i].name ? md->vars[i].name : "(unnamed)";
-}
-
-static int is_c_identifier(const char *s)
-{
-    if (!s || !*s || !((*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z') || *s == '_'))
-        return 0;
-    for (s++; *s; s++)
-        if (!((*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z') || (*s >= '0' && *s <= '9')
-              || *s == '_'))
-            return 0;
-    return 1;
 }
 
 static const fmu_simple_type *find_type(const fmu_md *md, const char *name)
@@ -689,70 +535,70 @@ static int base_group(fmu_type t)
     return t == FMU_ENUMERATION ? FMU_INTEGER : (int)t;
 }
 
-static void check_header(const fmu_md *md, report *r)
+static void check_header(const fmu_md *md, fmi_findings *r)
 {
     if (!md->fmi_version || strcmp(md->fmi_version, "2.0"))
-        problem(r, "fmiVersion is \"%s\", not \"2.0\"", md->fmi_version ? md->fmi_version : "");
+        fmi_problem(r, "fmiVersion is \"%s\", not \"2.0\"", md->fmi_version ? md->fmi_version : "");
     if (!md->model_name || !*md->model_name)
-        problem(r, "no modelName");
+        fmi_problem(r, "no modelName");
     if (!md->guid || !*md->guid)
-        problem(r, "no guid");
+        fmi_problem(r, "no guid");
     const char *nc = md->variable_naming_convention;
     if (nc && strcmp(nc, "flat") && strcmp(nc, "structured"))
-        problem(r, "variableNamingConvention \"%s\" is neither flat nor structured", nc);
+        fmi_problem(r, "variableNamingConvention \"%s\" is neither flat nor structured", nc);
     if (!md->me.present && !md->cs.present)
-        problem(r, "neither ModelExchange nor CoSimulation");
-    if (md->me.present && !is_c_identifier(md->me.model_identifier))
-        problem(r, "ModelExchange modelIdentifier \"%s\" is not a C identifier",
-                md->me.model_identifier ? md->me.model_identifier : "");
-    if (md->cs.present && !is_c_identifier(md->cs.model_identifier))
-        problem(r, "CoSimulation modelIdentifier \"%s\" is not a C identifier",
-                md->cs.model_identifier ? md->cs.model_identifier : "");
+        fmi_problem(r, "neither ModelExchange nor CoSimulation");
+    if (md->me.present && !fmi_c_identifier(md->me.model_identifier))
+        fmi_problem(r, "ModelExchange modelIdentifier \"%s\" is not a C identifier",
+                    md->me.model_identifier ? md->me.model_identifier : "");
+    if (md->cs.present && !fmi_c_identifier(md->cs.model_identifier))
+        fmi_problem(r, "CoSimulation modelIdentifier \"%s\" is not a C identifier",
+                    md->cs.model_identifier ? md->cs.model_identifier : "");
     const char *ne = md->number_of_event_indicators_text;
     long long n;
-    if (ne && (parse_ll(ne, &n) || n < 0 || strchr(ne, '.') || strchr(ne, 'e')))
-        problem(r, "numberOfEventIndicators \"%s\" is not an integer >= 0", ne);
+    if (ne && (fmi_read_ll(ne, &n) || n < 0 || strchr(ne, '.') || strchr(ne, 'e')))
+        fmi_problem(r, "numberOfEventIndicators \"%s\" is not an integer >= 0", ne);
     if (md->de_has_start && md->de_has_stop && !(md->de_start < md->de_stop))
-        problem(r, "DefaultExperiment startTime %g not below stopTime %g", md->de_start,
-                md->de_stop);
+        fmi_problem(r, "DefaultExperiment startTime %g not below stopTime %g", md->de_start,
+                    md->de_stop);
     if (md->de_has_tolerance && !(md->de_tolerance > 0))
-        problem(r, "DefaultExperiment tolerance %g not positive", md->de_tolerance);
+        fmi_problem(r, "DefaultExperiment tolerance %g not positive", md->de_tolerance);
     if (md->de_has_step && !(md->de_step > 0))
-        problem(r, "DefaultExperiment stepSize %g not positive", md->de_step);
+        fmi_problem(r, "DefaultExperiment stepSize %g not positive", md->de_step);
 }
 
-static void check_types(const fmu_md *md, report *r)
+static void check_types(const fmu_md *md, fmi_findings *r)
 {
     for (size_t i = 0; i < md->ntypes; i++) {
         const fmu_simple_type *t = &md->types[i];
         if (!t->name || !*t->name)
-            problem(r, "SimpleType %zu has no name", i + 1);
+            fmi_problem(r, "SimpleType %zu has no name", i + 1);
         for (size_t k = 0; k < i; k++)
             if (t->name && md->types[k].name && !strcmp(t->name, md->types[k].name))
-                problem(r, "SimpleType %s defined twice", t->name);
+                fmi_problem(r, "SimpleType %s defined twice", t->name);
         if (t->type == FMU_NTYPES)
-            problem(r, "SimpleType %s has no type element", t->name ? t->name : "?");
+            fmi_problem(r, "SimpleType %s has no type element", t->name ? t->name : "?");
         if (t->type == FMU_REAL && t->unit && !unit_defined(md, t->unit))
-            problem(r, "SimpleType %s: unit \"%s\" not in UnitDefinitions", t->name, t->unit);
+            fmi_problem(r, "SimpleType %s: unit \"%s\" not in UnitDefinitions", t->name, t->unit);
         if (t->type == FMU_ENUMERATION) {
             if (!t->nitems)
-                problem(r, "Enumeration %s has no Item", t->name);
+                fmi_problem(r, "Enumeration %s has no Item", t->name);
             for (size_t k = 0; k < t->nitems; k++) {
                 if (!t->items[k].name || t->items[k].value == LLONG_MIN)
-                    problem(r, "Enumeration %s: item %zu without a name or an integer value",
-                            t->name, k + 1);
+                    fmi_problem(r, "Enumeration %s: item %zu without a name or an integer value",
+                                t->name, k + 1);
                 for (size_t j = 0; j < k; j++)
                     if (t->items[j].value == t->items[k].value
                         || (t->items[j].name && t->items[k].name
                             && !strcmp(t->items[j].name, t->items[k].name)))
-                        problem(r, "Enumeration %s: items %zu and %zu share a name or a value",
-                                t->name, j + 1, k + 1);
+                        fmi_problem(r, "Enumeration %s: items %zu and %zu share a name or a value",
+                                    t->name, j + 1, k + 1);
             }
         }
     }
 }
 
-static void check_start(const fmu_md *md, size_t i, report *r)
+static void check_start(const fmu_md *md, size_t i, fmi_findings *r)
 {
     const fmu_var *v = &md->vars[i];
     fmu_initial ini = fmu_initial_effective(v);
@@ -760,38 +606,38 @@ static void check_start(const fmu_md *md, size_t i, report *r)
                || ini == FMU_APPROX;
     int forbid = ini == FMU_CALCULATED || v->causality == FMU_INDEPENDENT;
     if (need && !v->start)
-        problem(r, "%s (%s, initial %s) has no start", vname(md, i), causality_names[v->causality],
-                initial_names[ini]);
+        fmi_problem(r, "%s (%s, initial %s) has no start", vname(md, i),
+                    causality_names[v->causality], initial_names[ini]);
     if (forbid && v->start)
-        problem(r, "%s (%s, initial %s) must not have a start", vname(md, i),
-                v->causality < FMU_CAUSALITY_BAD ? causality_names[v->causality] : "?",
-                initial_names[ini]);
+        fmi_problem(r, "%s (%s, initial %s) must not have a start", vname(md, i),
+                    v->causality < FMU_CAUSALITY_BAD ? causality_names[v->causality] : "?",
+                    initial_names[ini]);
     if (!v->start)
         return;
     double d;
     long long ll;
     switch (v->type) {
     case FMU_REAL:
-        if (parse_double(v->start, &d))
-            problem(r, "%s: start \"%s\" is not a number", vname(md, i), v->start);
+        if (fmi_read_double(v->start, &d))
+            fmi_problem(r, "%s: start \"%s\" is not a number", vname(md, i), v->start);
         break;
     case FMU_INTEGER:
-        if (parse_ll(v->start, &ll))
-            problem(r, "%s: start \"%s\" is not an integer", vname(md, i), v->start);
+        if (fmi_read_ll(v->start, &ll))
+            fmi_problem(r, "%s: start \"%s\" is not an integer", vname(md, i), v->start);
         break;
     case FMU_BOOLEAN:
-        if (parse_bool(v->start) < 0)
-            problem(r, "%s: start \"%s\" is not a boolean", vname(md, i), v->start);
+        if (fmi_read_bool(v->start) < 0)
+            fmi_problem(r, "%s: start \"%s\" is not a boolean", vname(md, i), v->start);
         break;
     case FMU_ENUMERATION: {
         const fmu_simple_type *t = find_type(md, v->declared_type);
         int found = 0;
-        if (!parse_ll(v->start, &ll) && t)
+        if (!fmi_read_ll(v->start, &ll) && t)
             for (size_t k = 0; k < t->nitems; k++)
                 found |= t->items[k].value == ll;
         if (!found)
-            problem(r, "%s: start \"%s\" is not a value of enumeration %s", vname(md, i), v->start,
-                    v->declared_type ? v->declared_type : "?");
+            fmi_problem(r, "%s: start \"%s\" is not a value of enumeration %s", vname(md, i),
+                        v->start, v->declared_type ? v->declared_type : "?");
         break;
     }
     default:
@@ -799,97 +645,97 @@ static void check_start(const fmu_md *md, size_t i, report *r)
     }
 }
 
-static void check_variables(const fmu_md *md, report *r)
+static void check_variables(const fmu_md *md, fmi_findings *r)
 {
     size_t nindep = 0;
     for (size_t i = 0; i < md->nvars; i++) {
         const fmu_var *v = &md->vars[i];
         if (!v->name || !*v->name)
-            problem(r, "variable %zu has no name", i + 1);
+            fmi_problem(r, "variable %zu has no name", i + 1);
         for (size_t k = 0; k < i; k++)
             if (v->name && md->vars[k].name && !strcmp(v->name, md->vars[k].name)) {
-                problem(r, "name %s used by variables %zu and %zu", v->name, k + 1, i + 1);
+                fmi_problem(r, "name %s used by variables %zu and %zu", v->name, k + 1, i + 1);
                 break;
             }
         if (!v->has_vr)
-            problem(r, "%s has no valueReference", vname(md, i));
+            fmi_problem(r, "%s has no valueReference", vname(md, i));
         if (v->type == FMU_NTYPES) {
-            problem(r, "%s has no type element", vname(md, i));
+            fmi_problem(r, "%s has no type element", vname(md, i));
             continue;
         }
         for (size_t k = 0; k < i && v->has_vr; k++) {
             const fmu_var *o = &md->vars[k];
             if (o->has_vr && o->type != FMU_NTYPES && o->vr == v->vr
                 && base_group(o->type) == base_group(v->type)) {
-                problem(r, "value reference %u of %s %s already used by %s", v->vr,
-                        fmu_type_name(v->type), vname(md, i), vname(md, k));
+                fmi_problem(r, "value reference %u of %s %s already used by %s", v->vr,
+                            fmu_type_name(v->type), vname(md, i), vname(md, k));
                 break;
             }
         }
         if (v->causality == FMU_CAUSALITY_BAD) {
-            problem(r, "%s: unknown causality", vname(md, i));
+            fmi_problem(r, "%s: unknown causality", vname(md, i));
             continue;
         }
         if (v->variability == FMU_VARIABILITY_BAD) {
-            problem(r, "%s: unknown variability", vname(md, i));
+            fmi_problem(r, "%s: unknown variability", vname(md, i));
             continue;
         }
         if (v->initial == FMU_INITIAL_BAD) {
-            problem(r, "%s: unknown initial", vname(md, i));
+            fmi_problem(r, "%s: unknown initial", vname(md, i));
             continue;
         }
         if (!combination_allowed(v->causality, v->variability))
-            problem(r, "%s: causality %s with variability %s is not allowed", vname(md, i),
-                    causality_names[v->causality], variability_names[v->variability]);
+            fmi_problem(r, "%s: causality %s with variability %s is not allowed", vname(md, i),
+                        causality_names[v->causality], variability_names[v->variability]);
         else if (!initial_allowed(v->causality, v->variability, v->initial))
-            problem(r, "%s: initial %s is not allowed for causality %s, variability %s",
-                    vname(md, i), initial_names[v->initial], causality_names[v->causality],
-                    variability_names[v->variability]);
+            fmi_problem(r, "%s: initial %s is not allowed for causality %s, variability %s",
+                        vname(md, i), initial_names[v->initial], causality_names[v->causality],
+                        variability_names[v->variability]);
         if (v->variability == FMU_CONTINUOUS && v->type != FMU_REAL)
-            problem(r, "%s: a %s variable cannot be continuous", vname(md, i),
-                    fmu_type_name(v->type));
+            fmi_problem(r, "%s: a %s variable cannot be continuous", vname(md, i),
+                        fmu_type_name(v->type));
         if (v->causality == FMU_INDEPENDENT) {
             nindep++;
             if (v->type != FMU_REAL)
-                problem(r, "independent %s is not Real", vname(md, i));
+                fmi_problem(r, "independent %s is not Real", vname(md, i));
         }
         check_start(md, i, r);
         if (v->unit && !unit_defined(md, v->unit))
-            problem(r, "%s: unit \"%s\" not in UnitDefinitions", vname(md, i), v->unit);
+            fmi_problem(r, "%s: unit \"%s\" not in UnitDefinitions", vname(md, i), v->unit);
         if (v->declared_type) {
             const fmu_simple_type *t = find_type(md, v->declared_type);
             if (!t)
-                problem(r, "%s: declaredType \"%s\" not in TypeDefinitions", vname(md, i),
-                        v->declared_type);
+                fmi_problem(r, "%s: declaredType \"%s\" not in TypeDefinitions", vname(md, i),
+                            v->declared_type);
             else if (t->type != v->type)
-                problem(r, "%s: a %s variable with declaredType %s of type %s", vname(md, i),
-                        fmu_type_name(v->type), t->name, fmu_type_name(t->type));
+                fmi_problem(r, "%s: a %s variable with declaredType %s of type %s", vname(md, i),
+                            fmu_type_name(v->type), t->name, fmu_type_name(t->type));
         } else if (v->type == FMU_ENUMERATION)
-            problem(r, "Enumeration %s has no declaredType", vname(md, i));
+            fmi_problem(r, "Enumeration %s has no declaredType", vname(md, i));
         if (v->derivative) {
             if (v->derivative < 0 || (size_t)v->derivative > md->nvars)
-                problem(r, "%s: derivative index out of 1..%zu", vname(md, i), md->nvars);
+                fmi_problem(r, "%s: derivative index out of 1..%zu", vname(md, i), md->nvars);
             else {
                 const fmu_var *s = &md->vars[v->derivative - 1];
                 if (s->type != FMU_REAL || s->variability != FMU_CONTINUOUS)
-                    problem(r, "%s: derivative of %s, which is not a continuous Real", vname(md, i),
-                            vname(md, (size_t)v->derivative - 1));
+                    fmi_problem(r, "%s: derivative of %s, which is not a continuous Real",
+                                vname(md, i), vname(md, (size_t)v->derivative - 1));
                 if (v->variability != FMU_CONTINUOUS)
-                    problem(r, "derivative %s is not continuous", vname(md, i));
+                    fmi_problem(r, "derivative %s is not continuous", vname(md, i));
                 for (size_t k = 0; k < i; k++)
                     if (md->vars[k].derivative == v->derivative)
-                        problem(r, "%s and %s are both derivatives of %s", vname(md, k),
-                                vname(md, i), vname(md, (size_t)v->derivative - 1));
+                        fmi_problem(r, "%s and %s are both derivatives of %s", vname(md, k),
+                                    vname(md, i), vname(md, (size_t)v->derivative - 1));
             }
         }
     }
     if (nindep > 1)
-        problem(r, "%zu independent variables (at most one)", nindep);
+        fmi_problem(r, "%zu independent variables (at most one)", nindep);
 }
 
 /* Flags of the variables listed, 1-based indices checked; duplicates reported. */
 static unsigned char *listed(const fmu_md *md, const fmu_unknown *u, size_t n, const char *what,
-                             report *r)
+                             fmi_findings *r)
 {
     unsigned char *in = calloc(md->nvars + 1, 1);
     if (!in)
@@ -897,22 +743,23 @@ static unsigned char *listed(const fmu_md *md, const fmu_unknown *u, size_t n, c
     for (size_t k = 0; k < n; k++) {
         int idx = u[k].index;
         if (idx < 1 || (size_t)idx > md->nvars) {
-            problem(r, "%s: Unknown %zu has index %d, not in 1..%zu", what, k + 1, idx, md->nvars);
+            fmi_problem(r, "%s: Unknown %zu has index %d, not in 1..%zu", what, k + 1, idx,
+                        md->nvars);
             continue;
         }
         if (in[idx])
-            problem(r, "%s: %s listed twice", what, vname(md, (size_t)idx - 1));
+            fmi_problem(r, "%s: %s listed twice", what, vname(md, (size_t)idx - 1));
         in[idx] = 1;
         if (u[k].kinds_given && (!u[k].deps_given || u[k].nkinds != u[k].ndeps))
-            problem(r, "%s: %s has %zu dependenciesKind for %zu dependencies", what,
-                    vname(md, (size_t)idx - 1), u[k].nkinds, u[k].ndeps);
+            fmi_problem(r, "%s: %s has %zu dependenciesKind for %zu dependencies", what,
+                        vname(md, (size_t)idx - 1), u[k].nkinds, u[k].ndeps);
     }
     return in;
 }
 
 /* Every dependency in range and a known; initial: of the initialization mode. */
 static void check_deps(const fmu_md *md, const fmu_unknown *u, size_t n, const char *what,
-                       const unsigned char *state, int initial, report *r)
+                       const unsigned char *state, int initial, fmi_findings *r)
 {
     for (size_t k = 0; k < n; k++) {
         const char *un = (u[k].index >= 1 && (size_t)u[k].index <= md->nvars)
@@ -921,7 +768,7 @@ static void check_deps(const fmu_md *md, const fmu_unknown *u, size_t n, const c
         for (size_t j = 0; j < u[k].ndeps; j++) {
             int d = u[k].deps[j];
             if (d < 1 || (size_t)d > md->nvars) {
-                problem(r, "%s: %s depends on index %d, not in 1..%zu", what, un, d, md->nvars);
+                fmi_problem(r, "%s: %s depends on index %d, not in 1..%zu", what, un, d, md->nvars);
                 continue;
             }
             const fmu_var *v = &md->vars[d - 1];
@@ -932,13 +779,13 @@ static void check_deps(const fmu_md *md, const fmu_unknown *u, size_t n, const c
             else
                 known = v->causality == FMU_INPUT || v->causality == FMU_INDEPENDENT || state[d];
             if (!known)
-                problem(r, "%s: %s depends on %s, which is not a known%s", what, un,
-                        vname(md, (size_t)d - 1), initial ? " of the initialization mode" : "");
+                fmi_problem(r, "%s: %s depends on %s, which is not a known%s", what, un,
+                            vname(md, (size_t)d - 1), initial ? " of the initialization mode" : "");
         }
     }
 }
 
-static void check_structure(const fmu_md *md, report *r)
+static void check_structure(const fmu_md *md, fmi_findings *r)
 {
     size_t n = md->nvars;
     unsigned char *state = calloc(n + 1, 1), *deriv = calloc(n + 1, 1);
@@ -947,7 +794,7 @@ static void check_structure(const fmu_md *md, report *r)
     unsigned char *ini =
         listed(md, md->initial_unknowns, md->ninitial_unknowns, "InitialUnknowns", r);
     if (!state || !deriv || !out || !der || !ini) {
-        problem(r, "out of memory");
+        fmi_problem(r, "out of memory");
         goto done;
     }
     for (size_t i = 0; i < n; i++) {
@@ -961,26 +808,26 @@ static void check_structure(const fmu_md *md, report *r)
         const fmu_var *v = &md->vars[i - 1];
         int is_out = v->causality == FMU_OUTPUT;
         if (is_out && !out[i])
-            problem(r, "output %s is not in Outputs", v->name);
+            fmi_problem(r, "output %s is not in Outputs", v->name);
         if (!is_out && out[i])
-            problem(r, "Outputs lists %s, which is not an output", v->name);
+            fmi_problem(r, "Outputs lists %s, which is not an output", v->name);
         if (deriv[i] && !der[i])
-            problem(r, "%s has a derivative attribute but is not in Derivatives", v->name);
+            fmi_problem(r, "%s has a derivative attribute but is not in Derivatives", v->name);
         if (!deriv[i] && der[i])
-            problem(r, "Derivatives lists %s, which has no derivative attribute", v->name);
+            fmi_problem(r, "Derivatives lists %s, which has no derivative attribute", v->name);
         fmu_initial e = fmu_initial_effective(v);
         int ac = e == FMU_APPROX || e == FMU_CALCULATED;
         int need = (is_out && ac) || v->causality == FMU_CALCULATED_PARAMETER
                    || ((state[i] || deriv[i]) && ac);
         if (need && !ini[i])
-            problem(r, "InitialUnknowns lacks %s (%s, initial %s)", v->name,
-                    v->causality < FMU_CAUSALITY_BAD ? causality_names[v->causality] : "?",
-                    initial_names[e]);
+            fmi_problem(r, "InitialUnknowns lacks %s (%s, initial %s)", v->name,
+                        v->causality < FMU_CAUSALITY_BAD ? causality_names[v->causality] : "?",
+                        initial_names[e]);
         if (!need && ini[i])
-            problem(r,
-                    "InitialUnknowns lists %s, which is not an unknown of the initialization "
-                    "mode (initial %s)",
-                    v->name, initial_names[e]);
+            fmi_problem(r,
+                        "InitialUnknowns lists %s, which is not an unknown of the initialization "
+                        "mode (initial %s)",
+                        v->name, initial_names[e]);
     }
     check_deps(md, md->outputs, md->noutputs, "Outputs", state, 0, r);
     check_deps(md, md->derivatives, md->nderivatives, "Derivatives", state, 0, r);
@@ -995,142 +842,14 @@ done:
 
 int fmu_md_check(const fmu_md *md, char *err, size_t errsize)
 {
-    report r = {err, errsize, 0, 0};
+    fmi_findings r = {err, errsize, 0, 0};
     if (err && errsize)
         err[0] = '\0';
     check_header(md, &r);
     check_types(md, &r);
     check_variables(md, &r);
     check_structure(md, &r);
-    return r.problems ? -1 : 0;
-}
-
-/* ---- files ------------------------------------------------------------------------------ */
-
-static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
-{
-    (void)sb;
-    (void)flag;
-    (void)ftw;
-    return remove(path) ? -1 : 0;
-}
-
-static void remove_tree(const char *dir)
-{
-    if (dir)
-        nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-static int mkdirs(const char *path)
-{
-    char tmp[PATH_MAX];
-    size_t n = strlen(path);
-    if (n >= sizeof tmp)
-        return -1;
-    memcpy(tmp, path, n + 1);
-    for (char *p = tmp + 1; *p; p++) {
-        if (*p != '/')
-            continue;
-        *p = '\0';
-        if (mkdir(tmp, 0700) && errno != EEXIST)
-            return -1;
-        *p = '/';
-    }
-    if (mkdir(tmp, 0700) && errno != EEXIST)
-        return -1;
-    return 0;
-}
-
-/* A member name that stays inside the directory: relative, no "..". */
-static int safe_member(const char *name)
-{
-    if (!*name || name[0] == '/' || strchr(name, '\\'))
-        return 0;
-    const char *p = name;
-    while (*p) {
-        const char *e = strchr(p, '/');
-        size_t len = e ? (size_t)(e - p) : strlen(p);
-        if (len == 2 && p[0] == '.' && p[1] == '.')
-            return 0;
-        if (!e)
-            break;
-        p = e + 1;
-    }
-    return 1;
-}
-
-static int unzip_to(const char *zip, const char *dir, char *err, size_t errsize)
-{
-    unzFile z = unzOpen64(zip);
-    if (!z) {
-        seterr(err, errsize, "%s: cannot open as a zip archive", zip);
-        return -1;
-    }
-    int rc = unzGoToFirstFile(z), status = 0;
-    char name[1024], path[PATH_MAX + 1100];
-    const unsigned bufsize = 65536;
-    char *buf = malloc(bufsize);
-    if (!buf) {
-        unzClose(z);
-        seterr(err, errsize, "out of memory");
-        return -1;
-    }
-    while (rc == UNZ_OK) {
-        unz_file_info64 info;
-        if (unzGetCurrentFileInfo64(z, &info, name, sizeof name, NULL, 0, NULL, 0) != UNZ_OK) {
-            seterr(err, errsize, "%s: unreadable entry", zip);
-            status = -1;
-            break;
-        }
-        if (!safe_member(name)) {
-            seterr(err, errsize, "%s: member \"%s\" leaves the directory", zip, name);
-            status = -1;
-            break;
-        }
-        snprintf(path, sizeof path, "%s/%s", dir, name);
-        size_t len = strlen(path);
-        if (len && path[len - 1] == '/') {
-            path[len - 1] = '\0';
-            if (mkdirs(path)) {
-                seterr(err, errsize, "mkdir %s: %s", path, strerror(errno));
-                status = -1;
-                break;
-            }
-        } else {
-            char *slash = strrchr(path, '/');
-            *slash = '\0';
-            int mk = mkdirs(path);
-            *slash = '/';
-            FILE *f = mk ? NULL : fopen(path, "wb");
-            if (!f || unzOpenCurrentFile(z) != UNZ_OK) {
-                seterr(err, errsize, "%s: cannot extract %s", zip, name);
-                if (f)
-                    fclose(f);
-                status = -1;
-                break;
-            }
-            int got;
-            while ((got = unzReadCurrentFile(z, buf, bufsize)) > 0)
-                if (fwrite(buf, 1, (size_t)got, f) != (size_t)got) {
-                    got = -1;
-                    break;
-                }
-            int closed = unzCloseCurrentFile(z);
-            if (fclose(f) || got < 0 || closed != UNZ_OK) {
-                seterr(err, errsize, "%s: extracting %s failed (CRC or I/O)", zip, name);
-                status = -1;
-                break;
-            }
-        }
-        rc = unzGoToNextFile(z);
-    }
-    if (!status && rc != UNZ_END_OF_LIST_OF_FILE) {
-        seterr(err, errsize, "%s: zip directory unreadable (%d)", zip, rc);
-        status = -1;
-    }
-    unzClose(z);
-    free(buf);
-    return status;
+    return r.count ? -1 : 0;
 }
 
 /* ---- the FMU ---------------------------------------------------------------------------- */
@@ -1142,7 +861,7 @@ void fmu_close(fmu_t *fmu)
     if (fmu->library)
         dlclose(fmu->library);
     fmu_md_free(&fmu->md);
-    remove_tree(fmu->dir);
+    fmi_remove_tree(fmu->dir);
     free(fmu->dir);
     free(fmu->resource_uri);
     free(fmu->library_path);
@@ -1167,7 +886,7 @@ static int lookup_functions(fmu_t *fmu, char *err, size_t errsize)
     FMU_CS_FUNCTIONS(FMU_LOOKUP_)
 #undef FMU_LOOKUP_
     if (len) {
-        seterr(err, errsize, "%s lacks:%s", fmu->library_path, missing);
+        fmi_seterr(err, errsize, "%s lacks:%s", fmu->library_path, missing);
         return -1;
     }
     return 0;
@@ -1179,44 +898,32 @@ int fmu_open(const char *fmu_path, fmu_t **out, char *err, size_t errsize)
     if (err && errsize)
         err[0] = '\0';
     fmu_t *fmu = calloc(1, sizeof *fmu);
-    const char *tmp = getenv("TMPDIR");
-    char templ[PATH_MAX];
-    snprintf(templ, sizeof templ, "%s/shimmy_fmu.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!fmu || !mkdtemp(templ)) {
-        seterr(err, errsize, "cannot make a temporary directory: %s", strerror(errno));
-        free(fmu);
+    if (!fmu) {
+        fmi_seterr(err, errsize, "%s: out of memory", fmu_path);
         return -1;
     }
-    char abs[PATH_MAX];
-    if (!realpath(templ, abs)) {
-        seterr(err, errsize, "realpath %s: %s", templ, strerror(errno));
-        remove_tree(templ);
-        free(fmu);
-        return -1;
-    }
-    fmu->dir = dupstr(abs);
-    if (!fmu->dir || unzip_to(fmu_path, fmu->dir, err, errsize))
+    if (fmi_unpack_temp(fmu_path, "shimmy_fmu", &fmu->dir, err, errsize))
         goto fail;
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/modelDescription.xml", fmu->dir);
     char perr[512];
     if (fmu_md_parse_file(path, &fmu->md, perr, sizeof perr)) {
-        seterr(err, errsize, "%s: %s", fmu_path, perr);
+        fmi_seterr(err, errsize, "%s: %s", fmu_path, perr);
         goto fail;
     }
     const char *id = fmu->md.cs.present   ? fmu->md.cs.model_identifier
                      : fmu->md.me.present ? fmu->md.me.model_identifier
                                           : NULL;
-    if (!id || !is_c_identifier(id)) {
-        seterr(err, errsize, "%s: no usable modelIdentifier", fmu_path);
+    if (!id || !fmi_c_identifier(id)) {
+        fmi_seterr(err, errsize, "%s: no usable modelIdentifier", fmu_path);
         goto fail;
     }
     if (fmu->md.me.present && fmu->md.cs.present
         && (!fmu->md.me.model_identifier || strcmp(fmu->md.me.model_identifier, id))) {
-        seterr(err, errsize,
-               "%s: ModelExchange and CoSimulation name different binaries "
-               "(not supported by this importer)",
-               fmu_path);
+        fmi_seterr(err, errsize,
+                   "%s: ModelExchange and CoSimulation name different binaries "
+                   "(not supported by this importer)",
+                   fmu_path);
         goto fail;
     }
     size_t n = 3 * strlen(fmu->dir) + strlen(id) + 64;
@@ -1227,19 +934,16 @@ int fmu_open(const char *fmu_path, fmu_t **out, char *err, size_t errsize)
     snprintf(fmu->library_path, n, "%s/binaries/linux64/%s.so", fmu->dir, id);
     if (fmu_file_uri(fmu->dir, "/resources", fmu->resource_uri, n) != 0)
         goto fail;
-    fmu->library = dlopen(fmu->library_path, RTLD_NOW | RTLD_LOCAL);
-    if (!fmu->library) {
-        const char *de = dlerror();
-        seterr(err, errsize, "dlopen: %s", de ? de : fmu->library_path);
+    fmu->library = fmi_dlopen(fmu->library_path, err, errsize);
+    if (!fmu->library)
         goto fail;
-    }
     if (lookup_functions(fmu, err, errsize))
         goto fail;
     *out = fmu;
     return 0;
 fail:
     if (err && errsize && !err[0])
-        seterr(err, errsize, "%s: out of memory", fmu_path);
+        fmi_seterr(err, errsize, "%s: out of memory", fmu_path);
     fmu_close(fmu);
     return -1;
 }
@@ -1312,12 +1016,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
     va_end(ap);
     if (!log)
         return;
-    log->count++;
-    if (status == fmi2Error || status == fmi2Fatal)
-        log->errors++;
-    log->last_status = status;
-    snprintf(log->last_category, sizeof log->last_category, "%s", category ? category : "");
-    snprintf(log->last, sizeof log->last, "%s", text);
+    fmi_log_note(log, status, status == fmi2Error || status == fmi2Fatal, category, text);
     if (log->echo)
         fprintf(stderr, "  [fmu %s %d %s] %s\n", instance ? instance : "?", (int)status,
                 category ? category : "", text);
@@ -1336,9 +1035,7 @@ fmi2CallbackFunctions fmu_callbacks(fmu_log *log)
 
 void fmu_log_reset(fmu_log *log)
 {
-    int echo = log->echo;
-    memset(log, 0, sizeof *log);
-    log->echo = echo;
+    fmi_log_reset(log);
 }
 
 fmi2Component fmu_instantiate(const fmu_t *fmu, fmi2Type kind, const char *name,

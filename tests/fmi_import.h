@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 
+#include "fmi_common.h"
 #include "fmu/fmi2.h"
 
 /* ---- modelDescription.xml ---------------------------------------------------------------- */
@@ -191,14 +192,9 @@ fmi2ValueReference fmu_vr(const fmu_t *fmu, const char *name);
 
 /* ---- callbacks: a logger that keeps what the FMU said ---------------------------------- */
 
-typedef struct {
-    int count;  /* messages received */
-    int errors; /* with status fmi2Error or fmi2Fatal */
-    int echo;   /* also print every message to stderr */
-    fmi2Status last_status;
-    char last_category[64];
-    char last[1024]; /* the last message, formatted */
-} fmu_log;
+/* count, errors (status fmi2Error or fmi2Fatal), echo (also print every message to stderr),
+ * last_status (an fmi2Status), last_category, last (the last message, formatted). */
+typedef fmi_log fmu_log;
 
 /* Callbacks whose logger writes into *log (componentEnvironment = log) and whose memory
  * functions are calloc and free. */

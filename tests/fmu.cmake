@@ -11,7 +11,9 @@ if(NOT TARGET PkgConfig::MINIZIP)
   pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
 endif()
 
-target_sources(test_fmu PRIVATE ${CMAKE_SOURCE_DIR}/tests/fmi_import.c)
+target_sources(test_fmu PRIVATE ${CMAKE_SOURCE_DIR}/tests/fmi_import.c
+                                ${CMAKE_SOURCE_DIR}/tests/fmi_common.c
+                                ${CMAKE_SOURCE_DIR}/tests/fmu_testing.c)
 target_link_libraries(test_fmu PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP
                       shimmy_deps::sundials shimmy_deps::m ${CMAKE_DL_LIBS})
 # `shimmy fmu` packs the FMU's binary, built by the target shimmy_fmi2.

@@ -13,7 +13,9 @@ if(NOT TARGET PkgConfig::MINIZIP)
 endif()
 
 target_sources(test_fmu3 PRIVATE ${CMAKE_SOURCE_DIR}/tests/fmi3_import.c
-                                 ${CMAKE_SOURCE_DIR}/tests/fmi_import.c)
+                                 ${CMAKE_SOURCE_DIR}/tests/fmi_import.c
+                                 ${CMAKE_SOURCE_DIR}/tests/fmi_common.c
+                                 ${CMAKE_SOURCE_DIR}/tests/fmu_testing.c)
 target_link_libraries(test_fmu3 PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP
                       shimmy_deps::sundials shimmy_deps::m ${CMAKE_DL_LIBS})
 # `shimmy fmu --fmi 3` packs the binary of shimmy_fmi2, which exports the fmi3 functions too.

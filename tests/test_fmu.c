@@ -34,9 +34,8 @@
 
 #include "check.h"
 #include "fmi_import.h"
+#include "fmu_testing.h"
 #include "slurp.h"
-
-#define G_STD 9.80665
 
 static char workdir[PATH_MAX];
 static fmu_t *rg1, *rg1l_in, *rg1l_int;
@@ -44,143 +43,14 @@ static int echo_logs;
 
 /* ---- environment, commands, files ----------------------------------------------------- */
 
-static const char *shimmy_bin(void)
-{
-    const char *b = getenv("SHIMMY_BIN");
-    return b && *b ? b : "shimmy";
-}
-
-static const char *source_dir(void)
-{
-    const char *d = getenv("SHIMMY_SOURCE_DIR");
-    return d && *d ? d : ".";
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* Runs the formatted command, its output into workdir/command.log (shown if it fails); its exit
- * status. */
+/* Runs the formatted command in the work directory (fmut_vshell); its exit status. */
 static int run_cmd(const char *fmt, ...)
 {
-    char cmd[8192], full[8192 + PATH_MAX + 64];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    int rc = fmut_vshell(workdir, fmt, ap);
     va_end(ap);
-    snprintf(full, sizeof full, "%s >'%s/command.log' 2>&1", cmd, workdir);
-    int rc = system(full);
-    if (rc != 0) {
-        char log[PATH_MAX + 20];
-        snprintf(log, sizeof log, "%s/command.log", workdir);
-        char *text = slurp(log, NULL);
-        fprintf(stderr, "command failed (%d): %s\n%s\n", rc, cmd, text ? text : "");
-        free(text);
-    }
     return rc;
-}
-
-typedef struct {
-    size_t ncols, nrows;
-    char **names;
-    double *v; /* nrows x ncols */
-} csv_t;
-
-static void csv_free(csv_t *c)
-{
-    for (size_t i = 0; i < c->ncols; i++)
-        free(c->names[i]);
-    free(c->names);
-    free(c->v);
-    memset(c, 0, sizeof *c);
-}
-
-static int csv_read(const char *path, csv_t *c)
-{
-    memset(c, 0, sizeof *c);
-    char *text = slurp(path, NULL);
-    if (!text)
-        return -1;
-    char *p = text, *eol = strchr(p, '\n');
-    if (!eol) {
-        free(text);
-        return -1;
-    }
-    *eol = '\0';
-    for (char *q = p; q; q = strchr(q, ',') ? strchr(q, ',') + 1 : NULL)
-        c->ncols++;
-    c->names = calloc(c->ncols, sizeof *c->names);
-    size_t k = 0;
-    for (char *tok = strtok(p, ","); tok && k < c->ncols; tok = strtok(NULL, ","))
-        c->names[k++] = strdup(tok);
-    size_t cap = 1024;
-    c->v = malloc(cap * c->ncols * sizeof *c->v);
-    p = eol + 1;
-    while (*p) {
-        if (c->nrows == cap) {
-            cap *= 2;
-            c->v = realloc(c->v, cap * c->ncols * sizeof *c->v);
-        }
-        double *row = c->v + c->nrows * c->ncols;
-        for (size_t j = 0; j < c->ncols; j++) {
-            char *end;
-            row[j] = strtod(p, &end);
-            if (end == p) {
-                free(text);
-                csv_free(c);
-                return -1;
-            }
-            p = end;
-            if (*p == ',')
-                p++;
-        }
-        while (*p == '\r' || *p == '\n')
-            p++;
-        c->nrows++;
-    }
-    free(text);
-    return 0;
-}
-
-static int csv_col(const csv_t *c, const char *name)
-{
-    for (size_t i = 0; i < c->ncols; i++)
-        if (!strcmp(c->names[i], name))
-            return (int)i;
-    return -1;
-}
-
-static double csv_at(const csv_t *c, size_t r, int col)
-{
-    return c->v[r * c->ncols + (size_t)col];
-}
-
-/* The number after "key": in a JSON text (NAN for null or absent). */
-static double json_num(const char *json, const char *key)
-{
-    char pat[128];
-    snprintf(pat, sizeof pat, "\"%s\":", key);
-    const char *p = json ? strstr(json, pat) : NULL;
-    if (!p)
-        return NAN;
-    p += strlen(pat);
-    while (*p == ' ' || *p == '\t')
-        p++;
-    char *end;
-    double v = strtod(p, &end);
-    return end == p ? NAN : v;
-}
-
-/* |a - b| relative to scale (0 when equal, also when both are zero). */
-static double rel(double a, double b, double scale)
-{
-    if (a == b)
-        return 0.0;
-    return fabs(a - b) / (scale > 0 ? scale : fmax(fabs(a), fabs(b)));
 }
 
 /* ---- instances ------------------------------------------------------------------------- */
@@ -257,20 +127,8 @@ static int set_real(inst_t *in, const char *name, double v)
  * ExitInitializationMode. For ME, the event iteration and EnterContinuousTimeMode too. */
 static int inst_init(inst_t *in, double stop)
 {
-    const fmu_api *f = &in->fmu->fn;
-    fmi2Status st = f->SetupExperiment(in->c, fmi2False, 0.0, 0.0, stop > 0, stop > 0 ? stop : 0);
-    if (st == fmi2OK)
-        st = f->EnterInitializationMode(in->c);
-    if (st == fmi2OK)
-        st = f->ExitInitializationMode(in->c);
-    if (st == fmi2OK && in->kind == fmi2ModelExchange) {
-        fmi2EventInfo ei = {0};
-        ei.newDiscreteStatesNeeded = fmi2True;
-        while (st == fmi2OK && ei.newDiscreteStatesNeeded && !ei.terminateSimulation)
-            st = f->NewDiscreteStates(in->c, &ei);
-        if (st == fmi2OK)
-            st = f->EnterContinuousTimeMode(in->c);
-    }
+    fmi2Status st = fmut_fmi2_init(&in->fmu->fn, in->c, in->kind == fmi2ModelExchange, stop > 0,
+                                   stop > 0 ? stop : 0);
     CHECK(st == fmi2OK, "initialization: status %d: %s", (int)st, in->log.last);
     in->initialized = st == fmi2OK;
     return st == fmi2OK ? 0 : -1;
@@ -338,16 +196,11 @@ static const char mini_xml[] =
  * message. */
 static void expect_broken(const char *from, const char *to, const char *want)
 {
-    const char *at = strstr(mini_xml, from);
-    CHECK(at != NULL, "mutation source \"%s\" not in the mini description", from);
-    if (!at)
+    size_t n = 0;
+    char *xml = fmut_mutate(mini_xml, from, to, &n);
+    CHECK(xml != NULL, "mutation source \"%s\" not in the mini description", from);
+    if (!xml)
         return;
-    size_t n = strlen(mini_xml) - strlen(from) + strlen(to);
-    char *xml = malloc(n + 1);
-    size_t pre = (size_t)(at - mini_xml);
-    memcpy(xml, mini_xml, pre);
-    strcpy(xml + pre, to);
-    strcat(xml, at + strlen(from));
     fmu_md md;
     char err[4096];
     int rc = fmu_md_parse_memory(xml, n, &md, err, sizeof err);
@@ -477,14 +330,6 @@ static void test_checker_on_rg1(void)
     CHECK(fmu_md_check(md, err, sizeof err) == 0, "RG-1 mended: %s", err);
 }
 
-static int has_name(const char *const *list, size_t n, const char *name)
-{
-    for (size_t i = 0; i < n; i++)
-        if (!strcmp(list[i], name))
-            return 1;
-    return 0;
-}
-
 /* The states (the variables Derivatives' entries are derivatives of), by name. */
 static size_t state_names(const fmu_t *fmu, const char **names, size_t cap)
 {
@@ -510,7 +355,7 @@ static void expect_var(const fmu_t *fmu, const char *what, const char *name, fmu
 
 /* One FMU's description: the standard's rules, then what the export promises. */
 static void check_fmu_description(const fmu_t *fmu, const char *what, int landing, int internal,
-                                  const csv_t *series)
+                                  const series *ts)
 {
     char err[16384];
     int rc = fmu_check_description(fmu, err, sizeof err);
@@ -556,7 +401,7 @@ static void check_fmu_description(const fmu_t *fmu, const char *what, int landin
     size_t nwant = landing ? (internal ? 17 : 15) : 11;
     CHECK(ns == nwant, "%s: %zu states, want %zu", what, ns, nwant);
     for (size_t i = 0; i < nwant; i++) {
-        CHECK(has_name(states, ns, want[i]), "%s: %s is a state", what, want[i]);
+        CHECK(in_list(states, ns, want[i]), "%s: %s is a state", what, want[i]);
         const fmu_var *v = fmu_var_by_name(fmu, want[i]);
         CHECK(v && v->causality == FMU_OUTPUT, "%s: state %s is an output", what, want[i]);
         char der[80];
@@ -568,7 +413,7 @@ static void check_fmu_description(const fmu_t *fmu, const char *what, int landin
               "%s: %s names the derivative of %s", what, der, want[i]);
     }
     if (!internal)
-        CHECK(!has_name(states, ns, "stroke"), "%s: stroke is no state with the airframe as inputs",
+        CHECK(!in_list(states, ns, "stroke"), "%s: stroke is no state with the airframe as inputs",
               what);
 
     expect_var(fmu, what, "speed", FMU_REAL, FMU_INPUT);
@@ -599,12 +444,12 @@ static void check_fmu_description(const fmu_t *fmu, const char *what, int landin
     if (landing)
         expect_var(fmu, what, "liftoffs", FMU_INTEGER, FMU_OUTPUT);
     /* every column of simulate's series but t is a Real output of the same name */
-    for (size_t j = 0; series && j < series->ncols; j++) {
-        if (!strcmp(series->names[j], "t"))
+    for (size_t j = 0; ts && j < ts->ncols; j++) {
+        if (!strcmp(ts->names[j], "t"))
             continue;
-        const fmu_var *v = fmu_var_by_name(fmu, series->names[j]);
+        const fmu_var *v = fmu_var_by_name(fmu, ts->names[j]);
         CHECK(v && v->type == FMU_REAL && v->causality == FMU_OUTPUT,
-              "%s: timeseries column %s is a Real output", what, series->names[j]);
+              "%s: timeseries column %s is a Real output", what, ts->names[j]);
     }
     /* the parameters: section.key, fixed, exact */
     size_t npar = 0, nenum = 0, nstr = 0;
@@ -697,20 +542,12 @@ static int cs_run(const fmu_t *fmu, double h, int on_grid, double t_end, const c
     return rc;
 }
 
-static csv_t sim_rg1, sim_rg1l;
+static series sim_rg1, sim_rg1l;
 static char *sum_rg1, *sum_rg1l;
-
-static double col_max_abs(const csv_t *c, int col)
-{
-    double m = 0;
-    for (size_t r = 0; r < c->nrows; r++)
-        m = fmax(m, fabs(csv_at(c, r, col)));
-    return m;
-}
 
 /* The FMU's series against simulate's, column by column; exact: the columns that must agree to
  * the bit. Prints the largest relative differences. */
-static void compare_series(const char *what, const csv_t *ref, const table_t *got,
+static void compare_series(const char *what, const series *ref, const table_t *got,
                            const char *const *names, size_t n, const char *const *exact,
                            size_t nexact)
 {
@@ -720,13 +557,13 @@ static void compare_series(const char *what, const csv_t *ref, const table_t *go
     const char *worst_name = "-";
     size_t differing = 0;
     for (size_t j = 0; j < n; j++) {
-        int c = csv_col(ref, names[j]);
+        int c = series_col(ref, names[j]);
         if (c < 0)
             continue;
-        double scale = col_max_abs(ref, c), mx = 0, mx_pt = 0;
+        double scale = series_max_abs(ref, c), mx = 0, mx_pt = 0;
         size_t ndiff = 0, first = 0;
         for (size_t r = 0; r < rows; r++) {
-            double a = got->v[r * n + j], b = csv_at(ref, r, c);
+            double a = got->v[r * n + j], b = series_at(ref, r, c);
             if (a != b && !(isnan(a) && isnan(b))) {
                 if (!ndiff)
                     first = r;
@@ -740,14 +577,14 @@ static void compare_series(const char *what, const csv_t *ref, const table_t *go
             worst = mx;
             worst_name = names[j];
         }
-        int must = has_name(exact, nexact, names[j]);
+        int must = in_list(exact, nexact, names[j]);
         if (must) {
             worst_exact = fmax(worst_exact, mx_pt);
             CHECK(ndiff == 0,
                   "%s: %s differs from simulate in %zu of %zu samples (first at row %zu: "
                   "%.17g vs %.17g; max pointwise rel %.3g, rel to its max %.3g)",
-                  what, names[j], ndiff, rows, first, got->v[first * n + j], csv_at(ref, first, c),
-                  mx_pt, mx);
+                  what, names[j], ndiff, rows, first, got->v[first * n + j],
+                  series_at(ref, first, c), mx_pt, mx);
         }
         CHECK(mx <= 1e-6, "%s: %s: max |diff| / max |value| = %.3g", what, names[j], mx);
     }
@@ -767,7 +604,7 @@ static double table_max_abs(const table_t *t, size_t j)
 
 /* Reference names: the columns of simulate's series but t that the FMU has (the description
  * test reports those it lacks). */
-static size_t series_names(const csv_t *ref, const fmu_t *fmu, const char **names, size_t cap)
+static size_t series_names(const series *ref, const fmu_t *fmu, const char **names, size_t cap)
 {
     size_t n = 0;
     for (size_t j = 0; j < ref->ncols && n < cap; j++)
@@ -783,7 +620,7 @@ static size_t series_names(const csv_t *ref, const fmu_t *fmu, const char **name
  * too. */
 static void test_cs_rg1(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const char *names[64];
     size_t n = series_names(&sim_rg1, rg1, names, 64);
     for (int on_grid = 1; on_grid >= 0; on_grid--) {
@@ -799,7 +636,7 @@ static void test_cs_rg1(void)
         const char *exact[] = {"x", "y", "gamma", "w", "n_x", "n_y", "F_x", "N"};
         compare_series(on_grid ? "RG-1 CS, steps ending on k h" : "RG-1 CS, steps of h", &sim_rg1,
                        &got, names, n, exact, 8);
-        double want = json_num(sum_rg1, "spinup_time");
+        double want = summary_num(sum_rg1, "spinup_time");
         CHECK(fabs(spin - want) <= 1e-6 * want, "spin_up_time %.17g vs summary %.17g", spin, want);
         CHECK(spun, "spun_up at the end");
         printf("    spin_up_time %.17g, summary %.17g (rel %.3g)\n", spin, want,
@@ -809,23 +646,23 @@ static void test_cs_rg1(void)
             size_t j = 0;
             while (j < n && strcmp(names[j], maxes[i]))
                 j++;
-            int c = csv_col(&sim_rg1, maxes[i]);
+            int c = series_col(&sim_rg1, maxes[i]);
             if (j == n || c < 0)
                 continue;
-            double a = table_max_abs(&got, j), b = col_max_abs(&sim_rg1, c);
+            double a = table_max_abs(&got, j), b = series_max_abs(&sim_rg1, c);
             CHECK(rel(a, b, b) <= 1e-6, "max |%s|: FMU %.17g, simulate %.17g", maxes[i], a, b);
             printf("    max |%s| %.17g, simulate's series %.17g (rel %.3g)\n", maxes[i], a, b,
                    rel(a, b, b));
         }
         free(got.v);
     }
-    printf("  RG-1 CS: %.2f s\n", now_s() - t0);
+    printf("  RG-1 CS: %.2f s\n", fmut_wall() - t0);
 }
 
 /* RG-1L with the airframe inside the FMU, at simulate's own output step. */
 static void test_cs_rg1l_internal(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const char *names[64];
     size_t n = series_names(&sim_rg1l, rg1l_int, names, 64);
     table_t got = {0};
@@ -836,16 +673,16 @@ static void test_cs_rg1l_internal(void)
     if (!rc) {
         const char *exact[] = {"x", "y", "gamma", "w", "n_x", "n_y", "F_x", "N", "stroke", "delta"};
         compare_series("RG-1L internal CS h=0.5ms", &sim_rg1l, &got, names, n, exact, 10);
-        double want = json_num(sum_rg1l, "spinup_time");
+        double want = summary_num(sum_rg1l, "spinup_time");
         CHECK(fabs(spin - want) <= 1e-6 * want, "RG-1L spin_up_time %.17g vs summary %.17g", spin,
               want);
-        CHECK(counts[0] == (int)json_num(sum_rg1l, "liftoffs")
-                  && counts[1] == (int)json_num(sum_rg1l, "bottomings"),
+        CHECK(counts[0] == (int)summary_num(sum_rg1l, "liftoffs")
+                  && counts[1] == (int)summary_num(sum_rg1l, "bottomings"),
               "RG-1L CS: %d lift-offs, %d bottomings (simulate %g, %g)", counts[0], counts[1],
-              json_num(sum_rg1l, "liftoffs"), json_num(sum_rg1l, "bottomings"));
+              summary_num(sum_rg1l, "liftoffs"), summary_num(sum_rg1l, "bottomings"));
     }
     free(got.v);
-    printf("  RG-1L internal CS: %.2f s\n", now_s() - t0);
+    printf("  RG-1L internal CS: %.2f s\n", fmut_wall() - t0);
 }
 
 /* ---- 3. Model Exchange ------------------------------------------------------------------ */
@@ -936,24 +773,16 @@ static int me_cvode(inst_t *in, double t0, double t1, double rtol, double atol, 
     const fmu_api *f = &in->fmu->fn;
     me_ctx m = {in, in->fmu->md.nderivatives, (size_t)in->fmu->md.number_of_event_indicators, 0, 0};
     memset(stats, 0, sizeof *stats);
-    SUNContext sun = NULL;
-    if (SUNContext_Create(NULL, &sun))
-        return -1;
-    N_Vector y = N_VNew_Serial((sunindextype)m.nx, sun),
-             yk = N_VNew_Serial((sunindextype)m.nx, sun);
+    fmut_cvode cv;
     long next = grid > 0 ? (long)floor(t0 / grid + 1e-9) + 1 : 0; /* the next grid point */
-    SUNMatrix A = SUNDenseMatrix((sunindextype)m.nx, (sunindextype)m.nx, sun);
-    SUNLinearSolver LS = SUNLinSol_Dense(y, A, sun);
-    void *mem = CVodeCreate(CV_BDF, sun);
     int rc = -1;
-    if (!y || !yk || !A || !LS || !mem)
+    if (fmut_cvode_new(&cv, m.nx))
         goto done;
+    void *mem = cv.mem;
+    N_Vector y = cv.y, yk = cv.yk;
     if (f->GetContinuousStates(in->c, NV_DATA_S(y), m.nx) != fmi2OK)
         goto done;
-    if (CVodeInit(mem, cv_rhs, t0, y) || CVodeSStolerances(mem, rtol, atol)
-        || CVodeSetUserData(mem, &m) || CVodeSetLinearSolver(mem, LS, A)
-        || CVodeSetMaxNumSteps(mem, 1000000) || CVodeSetStopTime(mem, t1)
-        || (m.nz && CVodeRootInit(mem, (int)m.nz, cv_roots)))
+    if (fmut_cvode_init(&cv, cv_rhs, cv_roots, m.nz, t0, rtol, atol, t1, &m))
         goto done;
     double t = t0;
     for (;;) {
@@ -1001,17 +830,7 @@ static int me_cvode(inst_t *in, double t0, double t1, double rtol, double atol, 
     stats->t_end = t;
 done:
     stats->nrhs = m.nrhs;
-    if (mem)
-        CVodeFree(&mem);
-    if (LS)
-        SUNLinSolFree(LS);
-    if (A)
-        SUNMatDestroy(A);
-    if (y)
-        N_VDestroy(y);
-    if (yk)
-        N_VDestroy(yk);
-    SUNContext_Free(&sun);
+    fmut_cvode_free(&cv);
     return rc;
 }
 
@@ -1089,18 +908,18 @@ static int me_rk4(inst_t *in, double T, double h, double *xT)
     return rc;
 }
 
-static csv_t sim_fine; /* RG-1 at rtol 1e-8, atol 1e-10, output step FINE_STEP */
+static series sim_fine; /* RG-1 at rtol 1e-8, atol 1e-10, output step FINE_STEP */
 static char *sum_fine;
-static csv_t sim_l8; /* RG-1L at rtol 1e-8, atol 1e-10, its output step 0.5 ms */
+static series sim_l8; /* RG-1L at rtol 1e-8, atol 1e-10, its output step 0.5 ms */
 static char *sum_l8;
 #define FINE_STEP 2e-5
 
 /* The largest |value| of a column over its rows 0..last. */
-static double col_max_upto(const csv_t *c, int col, size_t last)
+static double col_max_upto(const series *c, int col, size_t last)
 {
     double m = 0;
     for (size_t r = 0; r <= last && r < c->nrows; r++)
-        m = fmax(m, fabs(csv_at(c, r, col)));
+        m = fmax(m, fabs(series_at(c, r, col)));
     return m;
 }
 
@@ -1114,7 +933,7 @@ static double col_max_upto(const csv_t *c, int col, size_t last)
  * step) stays far below the reference's. */
 static void test_me_rk4(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const double T = 0.05;
     inst_t *in = inst_new(rg1, fmi2ModelExchange, "me_rk4");
     if (!in || inst_init(in, 2.0)) {
@@ -1146,13 +965,13 @@ static void test_me_rk4(void)
     double worst_self = 0, worst_fine = 0, worst_default = 0;
     const char *wn = "-", *wd = "-";
     for (size_t i = 0; !rc && i < ns && i < nx; i++) {
-        int c = csv_col(&sim_fine, states[i]), cd = csv_col(&sim_rg1, states[i]);
+        int c = series_col(&sim_fine, states[i]), cd = series_col(&sim_rg1, states[i]);
         double scale = c >= 0 ? col_max_upto(&sim_fine, c, row_fine) : fabs(x2[i]);
         worst_self = fmax(worst_self, rel(x1[i], x2[i], scale));
         if (c < 0 || cd < 0)
             continue; /* beta: not a column */
-        double d = rel(x2[i], csv_at(&sim_fine, row_fine, c), scale);
-        double dd = rel(x2[i], csv_at(&sim_rg1, row, cd), scale);
+        double d = rel(x2[i], series_at(&sim_fine, row_fine, c), scale);
+        double dd = rel(x2[i], series_at(&sim_rg1, row, cd), scale);
         if (d > worst_fine) {
             worst_fine = d;
             wn = states[i];
@@ -1165,15 +984,15 @@ static void test_me_rk4(void)
         CHECK(d <= 1e-6,
               "RK4 %s at %g: %.12g, simulate (rtol 1e-8) %.12g (rel to its max over "
               "[0, T] %.3g)",
-              states[i], T, x2[i], csv_at(&sim_fine, row_fine, c), d);
+              states[i], T, x2[i], series_at(&sim_fine, row_fine, c), d);
         /* measured: 5.4e-5 (y_dot) against simulate at its rtol 1e-6 */
         CHECK(dd <= 5e-4, "RK4 %s at %g: %.12g, simulate (rtol 1e-6) %.12g (rel %.3g)", states[i],
-              T, x2[i], csv_at(&sim_rg1, row, cd), dd);
+              T, x2[i], series_at(&sim_rg1, row, cd), dd);
     }
     CHECK(!rc && worst_self <= 1e-8, "RK4 at h and h/2 agree to %.3g", worst_self);
     printf("  ME RK4 over [0, %g] s: h vs h/2 %.3g; against simulate at rtol 1e-8 %.3g (%s), at "
            "rtol 1e-6 %.3g (%s) (differences relative to the state's max over [0, T]); %.2f s\n",
-           T, worst_self, worst_fine, wn, worst_default, wd, now_s() - t0);
+           T, worst_self, worst_fine, wn, worst_default, wd, fmut_wall() - t0);
     free(x1);
     free(x2);
 }
@@ -1203,7 +1022,7 @@ static void observe_grid(void *user, inst_t *in, double t)
  * tolerances and grid, and against the default run (rtol 1e-6, 1 ms). */
 static void test_me_cvode(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     inst_t *in = inst_new(rg1, fmi2ModelExchange, "me_cvode");
     if (!in || inst_init(in, 2.0)) {
         inst_free(in);
@@ -1225,7 +1044,8 @@ static void test_me_cvode(void)
           "the spin-up end is an event (%ld "
           "events, spun_up %d)",
           stats.events, spun);
-    double want = json_num(sum_fine, "spinup_time"), want_d = json_num(sum_rg1, "spinup_time");
+    double want = summary_num(sum_fine, "spinup_time"),
+           want_d = summary_num(sum_rg1, "spinup_time");
     /* measured: 4.3e-10 against simulate at rtol 1e-8; 2.0e-8 against the default run */
     CHECK(rel(spin, want, want) <= 1e-8, "ME spin_up_time %.15g vs simulate (rtol 1e-8) %.15g",
           spin, want);
@@ -1238,19 +1058,19 @@ static void test_me_cvode(void)
         stats.events, stats.nrhs);
     const char *keys[] = {"max_abs_nx_g", "max_abs_ny_g", "max_abs_y"};
     for (int i = 0; !rc && i < 3; i++) {
-        int c = csv_col(&sim_fine, names[i]);
+        int c = series_col(&sim_fine, names[i]);
         if (c < 0)
             continue;
-        double ref = col_max_abs(&sim_fine, c), worst = 0;
+        double ref = series_max_abs(&sim_fine, c), worst = 0;
         size_t at = 0;
         for (size_t r = 0; r < sim_fine.nrows; r++) {
-            double d = rel(g.v[3 * r + i], csv_at(&sim_fine, r, c), ref);
+            double d = rel(g.v[3 * r + i], series_at(&sim_fine, r, c), ref);
             if (d > worst) {
                 worst = d;
                 at = r;
             }
         }
-        double sd = json_num(sum_rg1, keys[i]);
+        double sd = summary_num(sum_rg1, keys[i]);
         /* measured on the 2e-5 s grid, both at rtol 1e-8: maxima within 3.8e-7 (y; n_y 3.6e-7,
          * n_x 0: at t = 0); the series within 2.4e-4 of the column's max for n_x (after the
          * spin-up, in the stiff stick phase of the friction, at 1.13 s), 1.3e-5 for n_y, 1.3e-6
@@ -1270,13 +1090,13 @@ static void test_me_cvode(void)
     }
     /* the default summary samples every 1 ms and misses the 0.1 ms spike of n_y just after the
      * spin-up (3.15 g at 0.70865 s, 1.76 g on the 1 ms grid): only n_x and y compare there */
-    double snx = json_num(sum_rg1, "max_abs_nx_g"), sy = json_num(sum_rg1, "max_abs_y");
+    double snx = summary_num(sum_rg1, "max_abs_nx_g"), sy = summary_num(sum_rg1, "max_abs_y");
     CHECK(rel(g.max[0], snx, snx) <= 1e-9, "max |n_x| (at t = 0) %.15g vs summary %.15g", g.max[0],
           snx);
     /* measured: 2.0e-5 (rtol 1e-8 here, 1e-6 and a 1 ms grid there) */
     CHECK(rel(g.max[2], sy, sy) <= 1e-4, "max |y| %.12g vs summary %.12g", g.max[2], sy);
     free(g.v);
-    printf("  ME CVODE: %.2f s\n", now_s() - t0);
+    printf("  ME CVODE: %.2f s\n", fmut_wall() - t0);
 }
 
 typedef struct {
@@ -1299,7 +1119,7 @@ static void observe_grid2(void *user, inst_t *in, double t)
  * contact, bottom stop), the lift-off at 0.459 s among them. */
 static void test_me_landing(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     inst_t *in = inst_new(rg1l_int, fmi2ModelExchange, "me_landing");
     if (!in || inst_init(in, 2.0)) {
         inst_free(in);
@@ -1317,11 +1137,11 @@ static void test_me_landing(void)
     fmi2Integer counts[2] = {-1, -1};
     rg1l_int->fn.GetInteger(in->c, ivr, 2, counts);
     inst_free(in);
-    double want = json_num(sum_l8, "spinup_time");
-    CHECK(counts[0] == (int)json_num(sum_l8, "liftoffs")
-              && counts[1] == (int)json_num(sum_l8, "bottomings"),
+    double want = summary_num(sum_l8, "spinup_time");
+    CHECK(counts[0] == (int)summary_num(sum_l8, "liftoffs")
+              && counts[1] == (int)summary_num(sum_l8, "bottomings"),
           "RG-1L ME: %d lift-offs, %d bottomings (simulate %g, %g)", counts[0], counts[1],
-          json_num(sum_l8, "liftoffs"), json_num(sum_l8, "bottomings"));
+          summary_num(sum_l8, "liftoffs"), summary_num(sum_l8, "bottomings"));
     CHECK(stats.root_returns >= 2, "RG-1L ME: %ld root events (spin-up, lift-off)",
           stats.root_returns);
     /* measured (both at rtol 1e-8): 1.7e-8 */
@@ -1329,12 +1149,12 @@ static void test_me_landing(void)
           want);
     double worst[2] = {0, 0}, mx[2] = {0, 0}, ref[2] = {0, 0};
     for (int j = 0; j < 2; j++) {
-        int c = csv_col(&sim_l8, names[j]);
+        int c = series_col(&sim_l8, names[j]);
         if (c < 0)
             continue;
-        ref[j] = col_max_abs(&sim_l8, c);
+        ref[j] = series_max_abs(&sim_l8, c);
         for (size_t r = 0; r < sim_l8.nrows; r++) {
-            worst[j] = fmax(worst[j], rel(g.v[2 * r + j], csv_at(&sim_l8, r, c), ref[j]));
+            worst[j] = fmax(worst[j], rel(g.v[2 * r + j], series_at(&sim_l8, r, c), ref[j]));
             mx[j] = fmax(mx[j], fabs(g.v[2 * r + j]));
         }
         /* measured: peak N within 1.1e-9, max stroke 1.4e-10; the series within 8.4e-9 (N) and
@@ -1350,7 +1170,7 @@ static void test_me_landing(void)
            "%ld steps, %ld events; %.2f s\n",
            spin, want, rel(spin, want, want), mx[0], rel(mx[0], ref[0], ref[0]), mx[1],
            rel(mx[1], ref[1], ref[1]), worst[0], worst[1], counts[0], stats.steps, stats.events,
-           now_s() - t0);
+           fmut_wall() - t0);
     free(g.v);
 }
 
@@ -1374,13 +1194,13 @@ static void test_cs_variable_steps(void)
         rc = st != fmi2OK;
         t += h;
     }
-    double spin = get_real(in, "spin_up_time"), want = json_num(sum_rg1, "spinup_time");
+    double spin = get_real(in, "spin_up_time"), want = summary_num(sum_rg1, "spinup_time");
     const char *names[] = {"x", "y", "gamma", "beta_dot"};
     double worst = 0;
     for (int j = 0; !rc && j < 4; j++) {
-        int c = csv_col(&sim_rg1, names[j]);
-        worst = fmax(worst, rel(get_real(in, names[j]), csv_at(&sim_rg1, sim_rg1.nrows - 1, c),
-                                col_max_abs(&sim_rg1, c)));
+        int c = series_col(&sim_rg1, names[j]);
+        worst = fmax(worst, rel(get_real(in, names[j]), series_at(&sim_rg1, sim_rg1.nrows - 1, c),
+                                series_max_abs(&sim_rg1, c)));
     }
     /* measured: spin-up 1.4e-9, the end state within 1.1e-6 of the columns' max */
     CHECK(!rc && rel(spin, want, want) <= 1e-6, "variable steps: spin-up %.12g vs %.12g", spin,
@@ -1418,7 +1238,7 @@ static void test_cs_tolerance(void)
         spin[i] = get_real(in, "spin_up_time");
         inst_free(in);
     }
-    double d1 = json_num(sum_rg1, "spinup_time"), d8 = json_num(sum_fine, "spinup_time");
+    double d1 = summary_num(sum_rg1, "spinup_time"), d8 = summary_num(sum_fine, "spinup_time");
     printf("  CS tolerance: spin-up %.15g with the default, %.15g with tolerance 1e-8 (simulate: "
            "%.15g at "
            "rtol 1e-6, %.15g at 1e-8)\n",
@@ -1461,12 +1281,12 @@ static void check_params_like_simulate(const char *what, const param_set *ps, si
     int rc = run_cmd(
         "'%s' simulate '%s/examples/rg1.ini' --out '%s/sim_set' --set run.output_step=0.001 %s "
         "--no-plot",
-        shimmy_bin(), source_dir(), workdir, sets);
+        fmut_env_or("SHIMMY_BIN", "shimmy"), fmut_env_or("SHIMMY_SOURCE_DIR", "."), workdir, sets);
     CHECK(rc == 0, "%s: simulate %s", what, sets);
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/sim_set/timeseries.csv", workdir);
-    csv_t ref;
-    if (rc || csv_read(path, &ref)) {
+    series ref;
+    if (rc || series_read(path, &ref)) {
         CHECK(0, "%s: reference series", what);
         return;
     }
@@ -1500,11 +1320,11 @@ static void check_params_like_simulate(const char *what, const param_set *ps, si
         }
         rg1->fn.GetReal(in->c, vr, 8, y);
         for (int j = 0; j < 8; j++) {
-            double r = csv_at(&ref, k, csv_col(&ref, names[j]));
+            double r = series_at(&ref, k, series_col(&ref, names[j]));
             ndiff += memcmp(&r, &y[j], sizeof r) != 0;
         }
     }
-    double spin = rc ? NAN : get_real(in, "spin_up_time"), want = json_num(sum, "spinup_time");
+    double spin = rc ? NAN : get_real(in, "spin_up_time"), want = summary_num(sum, "spinup_time");
     CHECK(!rc && ndiff == 0 && spin == want,
           "%s: %zu of %zu samples differ from simulate %s; spin-up %.17g "
           "vs %.17g",
@@ -1513,7 +1333,7 @@ static void check_params_like_simulate(const char *what, const param_set *ps, si
            ndiff, 8 * ref.nrows, sets, spin, want);
     inst_free(in);
     free(sum);
-    csv_free(&ref);
+    series_free(&ref);
 }
 
 static void test_params(void)
@@ -1563,12 +1383,12 @@ static void test_initial_unknowns(void)
             continue;
         double x = NAN;
         fmi2Status s2 = f->GetReal(in->c, &v->vr, 1, &x);
-        int c = csv_col(&sim_rg1, v->name);
+        int c = series_col(&sim_rg1, v->name);
         n++;
         if (s2 != fmi2OK || (c >= 0 && memcmp(&x, &sim_rg1.v[c], sizeof x) != 0)) {
             bad++;
             CHECK(0, "initial unknown %s in initialization mode: %d, %.17g (simulate %.17g)",
-                  v->name, (int)s2, x, c >= 0 ? csv_at(&sim_rg1, 0, c) : NAN);
+                  v->name, (int)s2, x, c >= 0 ? series_at(&sim_rg1, 0, c) : NAN);
         }
     }
     if (st == fmi2OK)
@@ -1598,17 +1418,9 @@ static int cs_steps(inst_t *in, double *t, double h, size_t n, const fmi2ValueRe
     return 0;
 }
 
-static size_t count_diff(const double *a, const double *b, size_t n)
-{
-    size_t d = 0;
-    for (size_t i = 0; i < n; i++)
-        d += memcmp(&a[i], &b[i], sizeof *a) != 0;
-    return d;
-}
-
 static void test_states_cs(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const char *names[64];
     size_t k = series_names(&sim_rg1, rg1, names, 64);
     fmi2ValueReference vr[64];
@@ -1631,20 +1443,21 @@ static void test_states_cs(void)
     double *scratch = malloc(n1 * k * sizeof *scratch);
     rc |= !b || set_real(b, "run.output_step", h) || inst_init(b, 2.0)
           || cs_steps(b, &t, h, n1, vr, k, scratch);
-    CHECK(!rc && count_diff(scratch, straight, n1 * k) == 0, "to t1: the same as straight through");
+    CHECK(!rc && count_differing(scratch, straight, n1 * k) == 0,
+          "to t1: the same as straight through");
     free(scratch);
     if (!rc) {
         fmi2Status st = rg1->fn.GetFMUstate(b->c, &s);
         CHECK(st == fmi2OK && s, "fmi2GetFMUstate (CS): %d", (int)st);
         double t1 = t;
         rc |= cs_steps(b, &t, h, n2, vr, k, cont);
-        CHECK(!rc && count_diff(cont, straight + n1 * k, n2 * k) == 0,
+        CHECK(!rc && count_differing(cont, straight + n1 * k, n2 * k) == 0,
               "getting a state does not perturb the run");
         st = rg1->fn.SetFMUstate(b->c, s);
         CHECK(st == fmi2OK, "fmi2SetFMUstate (CS): %d", (int)st);
         t = t1;
         rc |= cs_steps(b, &t, h, n2, vr, k, again);
-        size_t d = count_diff(again, cont, n2 * k);
+        size_t d = count_differing(again, cont, n2 * k);
         CHECK(!rc && d == 0,
               "CS: after SetFMUstate the same outputs bit for bit (%zu of %zu differ)", d, n2 * k);
         /* serialize, free, deserialize into a second instance */
@@ -1669,7 +1482,7 @@ static void test_states_cs(void)
                 CHECK(st == fmi2OK, "SetFMUstate of the deserialized state: %d", (int)st);
                 t = t1;
                 int r3 = cs_steps(c, &t, h, n2, vr, k, third);
-                d = count_diff(third, straight + n1 * k, n2 * k);
+                d = count_differing(third, straight + n1 * k, n2 * k);
                 CHECK(!r3 && d == 0,
                       "deserialized in a second instance: the straight run bit for bit "
                       "(%zu of %zu differ)",
@@ -1717,7 +1530,7 @@ static void test_states_cs(void)
             if (set == fmi2OK && !inst_init(e, 2.0)) {
                 t = t1;
                 int r5 = cs_steps(e, &t, h, n2, vr, k, third);
-                d = count_diff(third, straight + n1 * k, n2 * k);
+                d = count_differing(third, straight + n1 * k, n2 * k);
                 CHECK(!r5 && d == 0,
                       "a state set before the initialisation: the straight run bit for bit "
                       "(%zu of %zu differ)",
@@ -1746,13 +1559,13 @@ static void test_states_cs(void)
     free(again);
     free(third);
     free(cont);
-    printf("  CS states: %.2f s\n", now_s() - t0);
+    printf("  CS states: %.2f s\n", fmut_wall() - t0);
 }
 
 /* Two instances, interleaved (the second with contact.f1 = 0.7), each as it is alone. */
 static void test_two_instances(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const char *names[] = {"x", "y", "gamma", "beta_dot", "n_x", "N", "spin_up_time"};
     size_t k = 7;
     fmi2ValueReference vr[7];
@@ -1784,7 +1597,7 @@ static void test_two_instances(void)
             rc |= cs_steps(p[i], &t[i], h, 1, vr, k, side[i] + s * k);
     CHECK(!rc, "interleaved runs");
     for (int i = 0; !rc && i < 2; i++) {
-        size_t d = count_diff(alone[i], side[i], n * k);
+        size_t d = count_differing(alone[i], side[i], n * k);
         CHECK(d == 0, "instance %d interleaved: %zu of %zu outputs differ from it alone", i, d,
               n * k);
     }
@@ -1798,7 +1611,7 @@ static void test_two_instances(void)
         free(alone[i]);
         free(side[i]);
     }
-    printf("  two instances: %.2f s\n", now_s() - t0);
+    printf("  two instances: %.2f s\n", fmut_wall() - t0);
 }
 
 typedef struct {
@@ -1819,7 +1632,7 @@ static void observe_trace(void *user, inst_t *in, double t)
 
 static void test_states_me(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const char *names[] = {"x", "y", "n_y", "spin_up_time"};
     me_trace *tr[3];
     for (int i = 0; i < 3; i++) {
@@ -1840,8 +1653,8 @@ static void test_states_me(void)
         CHECK(st == fmi2OK, "fmi2SetFMUstate (ME): %d", (int)st);
         rc |= me_cvode(a, t1, t2, 1e-8, 1e-10, observe_trace, tr[1], &st2, fmi2False, 0);
         CHECK(!rc && tr[0]->n == tr[1]->n && st1.events == 1 && st2.events == 1
-                  && count_diff(tr[0]->samples, tr[1]->samples, 4 * tr[0]->n) == 0
-                  && count_diff(tr[0]->times, tr[1]->times, tr[0]->n) == 0,
+                  && count_differing(tr[0]->samples, tr[1]->samples, 4 * tr[0]->n) == 0
+                  && count_differing(tr[0]->times, tr[1]->times, tr[0]->n) == 0,
               "ME: after SetFMUstate the same steps and outputs bit for bit (%zu and %zu samples, "
               "%ld and %ld events)",
               tr[0]->n, tr[1]->n, st1.events, st2.events);
@@ -1857,7 +1670,7 @@ static void test_states_me(void)
             && rg1->fn.SetFMUstate(b->c, s2) == fmi2OK) {
             int r3 = me_cvode(b, t1, t2, 1e-8, 1e-10, observe_trace, tr[2], &st2, fmi2False, 0);
             CHECK(!r3 && tr[2]->n == tr[0]->n
-                      && count_diff(tr[0]->samples, tr[2]->samples, 4 * tr[0]->n) == 0,
+                      && count_differing(tr[0]->samples, tr[2]->samples, 4 * tr[0]->n) == 0,
                   "ME: deserialized into a second instance, the same bit for bit (%zu vs %zu "
                   "samples)",
                   tr[2]->n, tr[0]->n);
@@ -1872,7 +1685,7 @@ static void test_states_me(void)
     inst_free(a);
     for (int i = 0; i < 3; i++)
         free(tr[i]);
-    printf("  ME states: %.2f s\n", now_s() - t0);
+    printf("  ME states: %.2f s\n", fmut_wall() - t0);
 }
 
 /* ---- 5. error paths ------------------------------------------------------------------ */
@@ -1900,7 +1713,8 @@ static void test_reset(void)
         t = 0;
         rc = st != fmi2OK || set_real(a, "run.output_step", 1e-3) || inst_init(a, 2.0)
              || cs_steps(a, &t, 1e-3, n, vr, 6, r2);
-        CHECK(!rc && count_diff(r1, r2, n * 6) == 0, "after fmi2Reset the same run bit for bit");
+        CHECK(!rc && count_differing(r1, r2, n * 6) == 0,
+              "after fmi2Reset the same run bit for bit");
         double last = NAN;
         st = rg1->fn.GetRealStatus(a->c, fmi2LastSuccessfulTime, &last);
         /* the importer's t += h, or the multiple of output_step it rounds to (fmi2DoStep) */
@@ -1992,10 +1806,10 @@ static void test_inputs_unperturbed(void)
             double y[8];
             rc = rg1->fn.GetReal(in->c, vr, 8, y) != fmi2OK;
             for (int j = 0; !rc && j < 8; j++) {
-                int c = csv_col(&sim_rg1, names[j]);
-                double ref = csv_at(&sim_rg1, k, c);
+                int c = series_col(&sim_rg1, names[j]);
+                double ref = series_at(&sim_rg1, k, c);
                 ndiff += memcmp(&y[j], &ref, sizeof ref) != 0;
-                worst = fmax(worst, rel(y[j], ref, col_max_abs(&sim_rg1, c)));
+                worst = fmax(worst, rel(y[j], ref, series_max_abs(&sim_rg1, c)));
             }
         }
         CHECK(!rc, "run with inputs set every step (load_from_input %d): %s", from_input,
@@ -2091,7 +1905,7 @@ static inst_t *fresh_cs(int init)
 
 static void test_errors(void)
 {
-    double t0 = now_s();
+    double t0 = fmut_wall();
     const fmu_api *f = &rg1->fn;
     inst_t *in;
     /* DoStep before initialization, and during it */
@@ -2369,7 +2183,7 @@ static void test_errors(void)
               "a fresh instance after the errors steps");
         inst_free(in);
     }
-    printf("  error paths: %.2f s\n", now_s() - t0);
+    printf("  error paths: %.2f s\n", fmut_wall() - t0);
 }
 
 /* Resource locations: percent-encoded (a space), file:/ and file://localhost/ forms; none,
@@ -2466,13 +2280,13 @@ static coupled_result coupled_run(double h, double T)
 
 static void test_coupled(void)
 {
-    double t0 = now_s();
-    double want_N = json_num(sum_rg1l, "max_N"), want_s = json_num(sum_rg1l, "max_stroke");
+    double t0 = fmut_wall();
+    double want_N = summary_num(sum_rg1l, "max_N"), want_s = summary_num(sum_rg1l, "max_stroke");
     const double hs[] = {1e-3, 5e-4, 2.5e-4, 1e-4};
     double dN[4], ds[4];
     int ok = 1;
     for (int i = 0; i < 4; i++) {
-        double ti = now_s();
+        double ti = fmut_wall();
         coupled_result r = coupled_run(hs[i], 0.3);
         ok &= r.ok;
         if (!r.ok)
@@ -2482,7 +2296,8 @@ static void test_coupled(void)
         printf(
             "  coupled h = %-7g: peak N %.8g (at %.4g s; two-mass %.8g, rel %.3g), max stroke %.8g "
             "(two-mass %.8g, rel %.3g); %.2f s\n",
-            hs[i], r.max_N, r.t_max_N, want_N, dN[i], r.max_stroke, want_s, ds[i], now_s() - ti);
+            hs[i], r.max_N, r.t_max_N, want_N, dN[i], r.max_stroke, want_s, ds[i],
+            fmut_wall() - ti);
     }
     CHECK(ok, "coupled runs");
     if (!ok)
@@ -2500,7 +2315,7 @@ static void test_coupled(void)
     double pN = log(dN[0] / dN[3]) / log(hs[0] / hs[3]),
            ps = log(ds[0] / ds[3]) / log(hs[0] / hs[3]);
     printf("  coupled: order over 1e-3 -> 1e-4: peak N %.2f, max stroke %.2f; %.2f s\n", pN, ps,
-           now_s() - t0);
+           fmut_wall() - t0);
     /* explicit coupling with a first-order airframe integrator: order about 1 */
     CHECK(pN > 0.7 && ps > 0.7, "observed orders %g, %g (want about 1)", pN, ps);
     CHECK(dN[3] < 5e-3 && ds[3] < 5e-3,
@@ -2521,7 +2336,8 @@ static fmu_t *open_fmu(const char *file)
 
 static int setup(void)
 {
-    const char *bin = shimmy_bin(), *src = source_dir();
+    const char *bin = fmut_env_or("SHIMMY_BIN", "shimmy"),
+               *src = fmut_env_or("SHIMMY_SOURCE_DIR", ".");
     int rc = run_cmd("'%s' fmu '%s/examples/rg1.ini' --out '%s/rg1.fmu'", bin, src, workdir);
     rc |= run_cmd("'%s' fmu '%s/examples/rg1_landing.ini' --out '%s/rg1l_in.fmu' --name rg1l_in "
                   "--airframe inputs",
@@ -2547,23 +2363,23 @@ static int setup(void)
     CHECK(rc == 0, "shimmy simulate");
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/sim_rg1/timeseries.csv", workdir);
-    CHECK(csv_read(path, &sim_rg1) == 0 && sim_rg1.nrows == 2001, "RG-1 series: %zu rows",
+    CHECK(series_read(path, &sim_rg1) == 0 && sim_rg1.nrows == 2001, "RG-1 series: %zu rows",
           sim_rg1.nrows);
     snprintf(path, sizeof path, "%s/sim_rg1l/timeseries.csv", workdir);
-    CHECK(csv_read(path, &sim_rg1l) == 0 && sim_rg1l.nrows == 4001, "RG-1L series: %zu rows",
+    CHECK(series_read(path, &sim_rg1l) == 0 && sim_rg1l.nrows == 4001, "RG-1L series: %zu rows",
           sim_rg1l.nrows);
     snprintf(path, sizeof path, "%s/sim_rg1/summary.json", workdir);
     sum_rg1 = slurp(path, NULL);
     snprintf(path, sizeof path, "%s/sim_rg1l/summary.json", workdir);
     sum_rg1l = slurp(path, NULL);
     snprintf(path, sizeof path, "%s/sim_fine/timeseries.csv", workdir);
-    CHECK(csv_read(path, &sim_fine) == 0 && sim_fine.nrows == 100001, "fine RG-1 series: %zu rows",
-          sim_fine.nrows);
+    CHECK(series_read(path, &sim_fine) == 0 && sim_fine.nrows == 100001,
+          "fine RG-1 series: %zu rows", sim_fine.nrows);
     snprintf(path, sizeof path, "%s/sim_fine/summary.json", workdir);
     sum_fine = slurp(path, NULL);
     snprintf(path, sizeof path, "%s/sim_l8/timeseries.csv", workdir);
-    CHECK(csv_read(path, &sim_l8) == 0 && sim_l8.nrows == 4001, "RG-1L rtol 1e-8 series: %zu rows",
-          sim_l8.nrows);
+    CHECK(series_read(path, &sim_l8) == 0 && sim_l8.nrows == 4001,
+          "RG-1L rtol 1e-8 series: %zu rows", sim_l8.nrows);
     snprintf(path, sizeof path, "%s/sim_l8/summary.json", workdir);
     sum_l8 = slurp(path, NULL);
     CHECK(sum_rg1 && sum_rg1l && sum_fine && sum_l8, "summaries");
@@ -2597,14 +2413,10 @@ static void test_importer_refuses(void)
 
 int main(void)
 {
-    double t0 = now_s();
-    echo_logs = getenv("SHIMMY_FMU_ECHO") && *getenv("SHIMMY_FMU_ECHO") == '1';
-    const char *tmp = getenv("TMPDIR");
-    snprintf(workdir, sizeof workdir, "%s/test_fmu.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!mkdtemp(workdir)) {
-        fprintf(stderr, "mkdtemp: %s\n", strerror(errno));
+    double t0 = fmut_wall();
+    echo_logs = fmut_echo_requested();
+    if (fmut_workdir_make(workdir, sizeof workdir, "test_fmu"))
         return 1;
-    }
     printf("1. the checker\n");
     test_checker();
     if (setup() == 0) {
@@ -2646,18 +2458,15 @@ int main(void)
     fmu_close(rg1);
     fmu_close(rg1l_in);
     fmu_close(rg1l_int);
-    csv_free(&sim_rg1);
-    csv_free(&sim_rg1l);
-    csv_free(&sim_fine);
-    csv_free(&sim_l8);
+    series_free(&sim_rg1);
+    series_free(&sim_rg1l);
+    series_free(&sim_fine);
+    series_free(&sim_l8);
     free(sum_l8);
     free(sum_rg1);
     free(sum_rg1l);
     free(sum_fine);
-    char rm[PATH_MAX + 20];
-    snprintf(rm, sizeof rm, "rm -rf '%s'", workdir);
-    if (!getenv("SHIMMY_FMU_KEEP") && system(rm) != 0)
-        fprintf(stderr, "could not remove %s\n", workdir);
-    printf("test_fmu: %.1f s\n", now_s() - t0);
+    fmut_workdir_remove(workdir);
+    printf("test_fmu: %.1f s\n", fmut_wall() - t0);
     return check_report("test_fmu");
 }

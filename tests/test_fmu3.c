@@ -44,9 +44,8 @@
 #include "check.h"
 #include "fmi3_import.h"
 #include "fmi_import.h"
+#include "fmu_testing.h"
 #include "slurp.h"
-
-#define G_STD 9.80665
 
 static char workdir[PATH_MAX];
 static int echo_logs;
@@ -55,167 +54,14 @@ static fmu_t *rg1_v2, *rg1l_in_v2, *rg1l_int_v2; /* their FMI 2.0 twins */
 
 /* ---- environment, commands, files ------------------------------------------------------ */
 
-static const char *env_or(const char *name, const char *fallback)
-{
-    const char *v = getenv(name);
-    return v && *v ? v : fallback;
-}
-
-static double wall(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* Runs the formatted shell command with its output in workdir/cmd.log, shown if it fails. */
+/* Runs the formatted shell command in the work directory (fmut_vshell). */
 static int shell(const char *fmt, ...)
 {
-    char cmd[8192], line[8192 + PATH_MAX + 64];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    int rc = fmut_vshell(workdir, fmt, ap);
     va_end(ap);
-    snprintf(line, sizeof line, "%s >'%s/cmd.log' 2>&1", cmd, workdir);
-    int rc = system(line);
-    if (rc) {
-        char path[PATH_MAX + 16];
-        snprintf(path, sizeof path, "%s/cmd.log", workdir);
-        char *out = slurp(path, NULL);
-        fprintf(stderr, "command failed (%d): %s\n%s\n", rc, cmd, out ? out : "");
-        free(out);
-    }
     return rc;
-}
-
-/* A CSV file with a header line of names, numbers below. */
-typedef struct {
-    size_t ncols, nrows;
-    char **names;
-    double *v; /* nrows x ncols */
-} series;
-
-static void series_free(series *s)
-{
-    for (size_t i = 0; s->names && i < s->ncols; i++)
-        free(s->names[i]);
-    free(s->names);
-    free(s->v);
-    memset(s, 0, sizeof *s);
-}
-
-static int series_read(const char *path, series *s)
-{
-    memset(s, 0, sizeof *s);
-    char *text = slurp(path, NULL);
-    char *nl = text ? strchr(text, '\n') : NULL;
-    if (!nl) {
-        free(text);
-        return -1;
-    }
-    *nl = '\0';
-    s->ncols = 1;
-    for (char *p = text; *p; p++)
-        s->ncols += *p == ',';
-    s->names = calloc(s->ncols, sizeof *s->names);
-    char *p = text;
-    for (size_t j = 0; j < s->ncols; j++) {
-        char *comma = strchr(p, ',');
-        if (comma)
-            *comma = '\0';
-        char *cr = strchr(p, '\r');
-        if (cr)
-            *cr = '\0';
-        s->names[j] = strdup(p);
-        p = comma ? comma + 1 : p + strlen(p);
-    }
-    size_t cap = 4096;
-    s->v = malloc(cap * s->ncols * sizeof *s->v);
-    for (p = nl + 1; *p;) {
-        if (s->nrows == cap) {
-            cap *= 2;
-            s->v = realloc(s->v, cap * s->ncols * sizeof *s->v);
-        }
-        for (size_t j = 0; j < s->ncols; j++) {
-            char *end;
-            s->v[s->nrows * s->ncols + j] = strtod(p, &end);
-            if (end == p) {
-                free(text);
-                series_free(s);
-                return -1;
-            }
-            p = *end == ',' ? end + 1 : end;
-        }
-        while (*p == '\r' || *p == '\n')
-            p++;
-        s->nrows++;
-    }
-    free(text);
-    return 0;
-}
-
-static int series_col(const series *s, const char *name)
-{
-    for (size_t j = 0; j < s->ncols; j++)
-        if (!strcmp(s->names[j], name))
-            return (int)j;
-    return -1;
-}
-
-static double series_at(const series *s, size_t r, int c)
-{
-    return s->v[r * s->ncols + (size_t)c];
-}
-
-static double series_max_abs(const series *s, int c)
-{
-    double m = 0;
-    for (size_t r = 0; r < s->nrows; r++)
-        m = fmax(m, fabs(series_at(s, r, c)));
-    return m;
-}
-
-/* The number after "key": in summary.json (NAN if absent or null). */
-static double summary_num(const char *json, const char *key)
-{
-    char pat[128];
-    snprintf(pat, sizeof pat, "\"%s\":", key);
-    const char *p = json ? strstr(json, pat) : NULL;
-    if (!p)
-        return NAN;
-    p += strlen(pat);
-    char *end;
-    double v = strtod(p, &end);
-    return end == p ? NAN : v;
-}
-
-/* |a - b| relative to scale (or to the larger magnitude when scale <= 0); 0 when equal. */
-static double rel(double a, double b, double scale)
-{
-    if (a == b)
-        return 0.0;
-    return fabs(a - b) / (scale > 0 ? scale : fmax(fabs(a), fabs(b)));
-}
-
-static int same_bits(double a, double b)
-{
-    return memcmp(&a, &b, sizeof a) == 0;
-}
-
-static size_t count_differing(const double *a, const double *b, size_t n)
-{
-    size_t k = 0;
-    for (size_t i = 0; i < n; i++)
-        k += !same_bits(a[i], b[i]);
-    return k;
-}
-
-static int in_list(const char *const *list, size_t n, const char *name)
-{
-    for (size_t i = 0; i < n; i++)
-        if (!strcmp(list[i], name))
-            return 1;
-    return 0;
 }
 
 static series sim_rg1, sim_rg1_8, sim_rg1l, sim_rg1l_8;
@@ -414,20 +260,7 @@ static int inst2_set_real(inst2 *in, const char *name, double v)
 
 static int inst2_init(inst2 *in, int me, double stop)
 {
-    const fmu_api *f = &in->fmu->fn;
-    fmi2Status st = f->SetupExperiment(in->c, fmi2False, 0.0, 0.0, fmi2True, stop);
-    if (st == fmi2OK)
-        st = f->EnterInitializationMode(in->c);
-    if (st == fmi2OK)
-        st = f->ExitInitializationMode(in->c);
-    if (st == fmi2OK && me) {
-        fmi2EventInfo ei = {0};
-        ei.newDiscreteStatesNeeded = fmi2True;
-        while (st == fmi2OK && ei.newDiscreteStatesNeeded && !ei.terminateSimulation)
-            st = f->NewDiscreteStates(in->c, &ei);
-        if (st == fmi2OK)
-            st = f->EnterContinuousTimeMode(in->c);
-    }
+    fmi2Status st = fmut_fmi2_init(&in->fmu->fn, in->c, me, fmi2True, stop);
     CHECK(st == fmi2OK, "FMI 2.0 initialization: %d: %s", (int)st, in->log.last);
     in->initialized = st == fmi2OK;
     return st == fmi2OK ? 0 : -1;
@@ -491,16 +324,11 @@ static const char mini_xml[] =
  * in its message. */
 static void expect_broken(const char *from, const char *to, const char *want)
 {
-    const char *at = strstr(mini_xml, from);
-    CHECK(at != NULL, "mutation source \"%s\" not in the mini description", from);
-    if (!at)
+    size_t n = 0;
+    char *xml = fmut_mutate(mini_xml, from, to, &n);
+    CHECK(xml != NULL, "mutation source \"%s\" not in the mini description", from);
+    if (!xml)
         return;
-    size_t n = strlen(mini_xml) - strlen(from) + strlen(to);
-    char *xml = malloc(n + 1);
-    size_t pre = (size_t)(at - mini_xml);
-    memcpy(xml, mini_xml, pre);
-    strcpy(xml + pre, to);
-    strcat(xml, at + strlen(from));
     fmu3_md md;
     char err[4096];
     int rc = fmu3_md_parse_memory(xml, n, &md, err, sizeof err);
@@ -1447,7 +1275,7 @@ static void compare_to_simulate(const char *what, const series *ts, const table 
  * samples where it is asked: within 1e-9 of the columns' max. */
 static void test_cs_rg1(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     const char *names[64];
     size_t n = series_names(&sim_rg1, rg1, names, 64);
     const step_mode modes[] = {ON_GRID, PLAIN, REACHED, ACCUMULATE};
@@ -1490,12 +1318,12 @@ static void test_cs_rg1(void)
         }
         free(got.v);
     }
-    printf("  RG-1 CS: %.2f s\n", wall() - t0);
+    printf("  RG-1 CS: %.2f s\n", fmut_wall() - t0);
 }
 
 static void test_cs_rg1l_internal(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     const char *names[64];
     size_t n = series_names(&sim_rg1l, rg1l_int, names, 64);
     schedule s = {5e-4, ON_GRID, NULL, 0, 2.0};
@@ -1517,7 +1345,7 @@ static void test_cs_rg1l_internal(void)
                want, end.liftoffs, end.bottomings);
     }
     free(got.v);
-    printf("  RG-1L internal CS: %.2f s\n", wall() - t0);
+    printf("  RG-1L internal CS: %.2f s\n", fmut_wall() - t0);
 }
 
 /* FMI 3.0 against FMI 2.0: the same configuration, the same steps, every common output. */
@@ -1556,7 +1384,7 @@ static void compare_versions(const char *what, const fmu3_t *f3, const fmu_t *f2
 
 static void test_cs_versions(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     schedule grid = {1e-3, ON_GRID, NULL, 0, 2.0};
     compare_versions("RG-1 CS 1 ms, FMI 3.0 vs 2.0", rg1, rg1_v2, &grid);
     static const double hs[] = {3e-4, 7e-4, 1.1e-3, 4e-4};
@@ -1564,7 +1392,7 @@ static void test_cs_versions(void)
     compare_versions("RG-1 CS, steps 0.3/0.7/1.1/0.4 ms, FMI 3.0 vs 2.0", rg1, rg1_v2, &varying);
     schedule half = {5e-4, ON_GRID, NULL, 0, 2.0};
     compare_versions("RG-1L internal CS 0.5 ms, FMI 3.0 vs 2.0", rg1l_int, rg1l_int_v2, &half);
-    printf("  FMI 3.0 vs 2.0: %.2f s\n", wall() - t0);
+    printf("  FMI 3.0 vs 2.0: %.2f s\n", fmut_wall() - t0);
 }
 
 /* fmi3EnterInitializationMode's tolerance: 1e-8 against the default (run.rtol 1e-6) and
@@ -1622,7 +1450,8 @@ static void check_params(const char *what, const param_set *ps, size_t n, const 
 {
     int rc = shell("'%s' simulate '%s/examples/rg1.ini' --out '%s/sim_set' --set "
                    "run.output_step=0.001 %s --no-plot",
-                   env_or("SHIMMY_BIN", "shimmy"), env_or("SHIMMY_SOURCE_DIR", "."), workdir, sets);
+                   fmut_env_or("SHIMMY_BIN", "shimmy"), fmut_env_or("SHIMMY_SOURCE_DIR", "."),
+                   workdir, sets);
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/sim_set/timeseries.csv", workdir);
     series ref;
@@ -1797,27 +1626,19 @@ static int me_cvode(inst3 *in, double t0, double t1, double rtol, double atol, m
     const fmu3_api *f = &in->fmu->fn;
     me3 m = {in, in->fmu->md.nderivatives, in->fmu->md.nevent_indicators, 0, 0};
     memset(stats, 0, sizeof *stats);
-    SUNContext sun = NULL;
-    if (SUNContext_Create(NULL, &sun))
-        return -1;
-    N_Vector y = N_VNew_Serial((sunindextype)m.nx, sun),
-             yk = N_VNew_Serial((sunindextype)m.nx, sun);
-    SUNMatrix A = SUNDenseMatrix((sunindextype)m.nx, (sunindextype)m.nx, sun);
-    SUNLinearSolver LS = SUNLinSol_Dense(y, A, sun);
-    void *mem = CVodeCreate(CV_BDF, sun);
+    fmut_cvode cv;
     long next = grid > 0 ? (long)floor(t0 / grid + 1e-9) + 1 : 0;
     int rc = -1;
     double stop = t1;
-    if (!y || !yk || !A || !LS || !mem)
+    if (fmut_cvode_new(&cv, m.nx))
         goto done;
+    void *mem = cv.mem;
+    N_Vector y = cv.y, yk = cv.yk;
     if (f->GetContinuousStates(in->c, NV_DATA_S(y), m.nx) != fmi3OK)
         goto done;
     if (in->next_defined && in->next_time > t0 && in->next_time < t1)
         stop = in->next_time;
-    if (CVodeInit(mem, cv_rhs, t0, y) || CVodeSStolerances(mem, rtol, atol)
-        || CVodeSetUserData(mem, &m) || CVodeSetLinearSolver(mem, LS, A)
-        || CVodeSetMaxNumSteps(mem, 1000000) || CVodeSetStopTime(mem, stop)
-        || (m.nz && CVodeRootInit(mem, (int)m.nz, cv_roots)))
+    if (fmut_cvode_init(&cv, cv_rhs, cv_roots, m.nz, t0, rtol, atol, stop, &m))
         goto done;
     double t = t0;
     for (;;) {
@@ -1868,17 +1689,7 @@ static int me_cvode(inst3 *in, double t0, double t1, double rtol, double atol, m
     stats->t_end = t;
 done:
     stats->nrhs = m.nrhs;
-    if (mem)
-        CVodeFree(&mem);
-    if (LS)
-        SUNLinSolFree(LS);
-    if (A)
-        SUNMatDestroy(A);
-    if (y)
-        N_VDestroy(y);
-    if (yk)
-        N_VDestroy(yk);
-    SUNContext_Free(&sun);
+    fmut_cvode_free(&cv);
     return rc;
 }
 
@@ -1990,7 +1801,7 @@ static void observe_grid(void *user, inst3 *in, double t)
  * from the interpolant: against simulate at rtol 1e-8 and at its default 1e-6. */
 static void test_me_rg1(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     inst3 *in = inst_new(rg1, 1, "me_rg1");
     if (!in || init3(in, 2.0)) {
         inst_free(in);
@@ -2048,13 +1859,13 @@ static void test_me_rg1(void)
                names[i], g.max[i], ref, rel(g.max[i], ref, ref), worst, (double)at * 1e-3);
     }
     free(g.v);
-    printf("  RG-1 ME: %.2f s\n", wall() - t0);
+    printf("  RG-1 ME: %.2f s\n", fmut_wall() - t0);
 }
 
 /* RG-1L with the airframe inside by Model Exchange: three event indicators, the lift-off. */
 static void test_me_landing(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     inst3 *in = inst_new(rg1l_int, 1, "me_landing");
     if (!in || init3(in, 2.0)) {
         inst_free(in);
@@ -2098,7 +1909,7 @@ static void test_me_landing(void)
            "(rel %.3g), max stroke %.10g (rel %.3g); series within %.3g (N), %.3g (stroke), %.3g "
            "(delta) of their max; %d lift-offs, %d bottomings; %ld steps, %ld events; %.2f s\n",
            spin, want, rel(spin, want, want), g.max[0], dmax[0], g.max[1], dmax[1], worst[0],
-           worst[1], worst[2], lo, bo, st.steps, st.events, wall() - t0);
+           worst[1], worst[2], lo, bo, st.steps, st.events, fmut_wall() - t0);
     free(g.v);
 }
 
@@ -2120,7 +1931,7 @@ static int cs_steps(inst3 *in, double *t, double h, size_t n, const fmi3ValueRef
 
 static void test_states_cs(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     const char *names[64];
     size_t k = series_names(&sim_rg1, rg1, names, 64);
     fmi3ValueReference vr[64];
@@ -2274,7 +2085,7 @@ static void test_states_cs(void)
     free(cont);
     free(again);
     free(third);
-    printf("  CS states: %.2f s\n", wall() - t0);
+    printf("  CS states: %.2f s\n", fmut_wall() - t0);
 }
 
 typedef struct {
@@ -2295,7 +2106,7 @@ static void observe_trace(void *user, inst3 *in, double t)
 
 static void test_states_me(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     const char *names[] = {"x", "y", "n_y", "spin_up_time"};
     me_trace *tr[3];
     for (int i = 0; i < 3; i++) {
@@ -2350,7 +2161,7 @@ static void test_states_me(void)
     inst_free(a);
     for (int i = 0; i < 3; i++)
         free(tr[i]);
-    printf("  ME states: %.2f s\n", wall() - t0);
+    printf("  ME states: %.2f s\n", fmut_wall() - t0);
 }
 
 /* Two instances stepped in turn (the second with contact.f1 = 0.7), each as it is alone. */
@@ -2856,7 +2667,7 @@ static void test_instantiation_errors(void)
 
 static void test_errors(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     const fmu3_api *f = &rg1->fn;
     inst3 *in;
     fmi3Boolean e1, e2, e3;
@@ -3224,7 +3035,7 @@ static void test_errors(void)
     CHECK(fmi2_named == 0, "%d of the FMI 3.0 functions' messages name FMI 2.0 functions",
           fmi2_named);
     printf("  %d error paths tried, %d messages name FMI 2.0 functions; %.2f s\n", errors_tried,
-           fmi2_named, wall() - t0);
+           fmi2_named, fmut_wall() - t0);
 }
 
 /* ---- 6. the coupled airframe ---------------------------------------------------------------- */
@@ -3329,13 +3140,13 @@ static coupled_result coupled2(double h, double T)
 
 static void test_coupled(void)
 {
-    double t0 = wall();
+    double t0 = fmut_wall();
     double want_N = summary_num(sum_rg1l, "max_N"), want_s = summary_num(sum_rg1l, "max_stroke");
     const double hs[] = {1e-3, 2.5e-4};
     double dN[2] = {NAN, NAN}, ds[2] = {NAN, NAN};
     int ok = 1;
     for (int i = 0; i < 2; i++) {
-        double ti = wall();
+        double ti = fmut_wall();
         coupled_result r = coupled3(hs[i], 0.3);
         ok &= r.ok;
         if (r.ok) {
@@ -3344,7 +3155,7 @@ static void test_coupled(void)
             printf("  coupled h = %-7g: peak N %.8g (at %.4g s; two-mass %.8g, rel %.3g), max "
                    "stroke %.8g (two-mass %.8g, rel %.3g); %.2f s\n",
                    hs[i], r.max_N, r.t_max_N, want_N, dN[i], r.max_stroke, want_s, ds[i],
-                   wall() - ti);
+                   fmut_wall() - ti);
         }
         if (r.ok && i == 0) { /* the same loop through FMI 2.0 */
             coupled_result r2 = coupled2(hs[i], 0.3);
@@ -3366,7 +3177,7 @@ static void test_coupled(void)
     double pN = log(dN[0] / dN[1]) / log(hs[0] / hs[1]),
            ps = log(ds[0] / ds[1]) / log(hs[0] / hs[1]);
     printf("  coupled: observed order 1e-3 -> 2.5e-4: peak N %.2f, max stroke %.2f; %.2f s\n", pN,
-           ps, wall() - t0);
+           ps, fmut_wall() - t0);
     /* explicit coupling, a first-order airframe integrator: order about 1 (measured through FMI
      * 2.0: 1.06 and 1.00 over the same pair) */
     CHECK(dN[1] < dN[0] && ds[1] < ds[0],
@@ -3417,7 +3228,8 @@ static fmu_t *open2(const char *file)
 
 static int setup(void)
 {
-    const char *bin = env_or("SHIMMY_BIN", "shimmy"), *src = env_or("SHIMMY_SOURCE_DIR", ".");
+    const char *bin = fmut_env_or("SHIMMY_BIN", "shimmy"),
+               *src = fmut_env_or("SHIMMY_SOURCE_DIR", ".");
     const char *l = "examples/rg1_landing.ini";
     int rc = shell("'%s' fmu '%s/examples/rg1.ini' --fmi 3 --out '%s/rg1.fmu'", bin, src, workdir);
     rc |= shell("'%s' fmu '%s/%s' --fmi 3 --out '%s/rg1l_in.fmu' --name rg1l_in --airframe inputs",
@@ -3477,13 +3289,10 @@ static void test_importer_refuses(void)
 
 int main(void)
 {
-    double t0 = wall();
-    echo_logs = getenv("SHIMMY_FMU_ECHO") && *getenv("SHIMMY_FMU_ECHO") == '1';
-    snprintf(workdir, sizeof workdir, "%s/test_fmu3.XXXXXX", env_or("TMPDIR", "/tmp"));
-    if (!mkdtemp(workdir)) {
-        fprintf(stderr, "mkdtemp: %s\n", strerror(errno));
+    double t0 = fmut_wall();
+    echo_logs = fmut_echo_requested();
+    if (fmut_workdir_make(workdir, sizeof workdir, "test_fmu3"))
         return 1;
-    }
     printf("1. the checker\n");
     test_checker();
     if (setup() == 0) {
@@ -3541,10 +3350,7 @@ int main(void)
     free(sum_rg1_8);
     free(sum_rg1l);
     free(sum_rg1l_8);
-    char rm[PATH_MAX + 20];
-    snprintf(rm, sizeof rm, "rm -rf '%s'", workdir);
-    if (!getenv("SHIMMY_FMU_KEEP") && system(rm) != 0)
-        fprintf(stderr, "could not remove %s\n", workdir);
-    printf("test_fmu3: %.1f s\n", wall() - t0);
+    fmut_workdir_remove(workdir);
+    printf("test_fmu3: %.1f s\n", fmut_wall() - t0);
     return check_report("test_fmu3");
 }
