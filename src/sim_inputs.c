@@ -43,13 +43,11 @@ static int set_attachment(shimmy_sim *sim, double z, double vz, shimmy_error *er
     if (driven == p->driven && (!driven || (z == p->attach_z + p->attach_vz * (p->t - p->t_attach) &&
                                             vz == p->attach_vz)))
         return SHIMMY_OK; /* unchanged: no restart */
-    sim_point next = *p;
-    next.driven = driven;
-    next.attach_z = z;
-    next.attach_vz = vz;
-    next.t_attach = p->t;
     const sim_point saved = *p;
-    *p = next;
+    p->driven = driven;
+    p->attach_z = z;
+    p->attach_vz = vz;
+    p->t_attach = p->t;
     if (driven)
         sim_attach_stroke(sim, p->t, p->s);
     if (!landing_state_valid(&sim->sd.lm, p->s[SIM_DELTA], p->s[SIM_STROKE])) {
