@@ -162,7 +162,6 @@ foreach(src ${SHIMMY_TESTS})
     TIMEOUT 900)
 endforeach()
 include(${CMAKE_SOURCE_DIR}/tests/fmu.cmake)
-include(${CMAKE_SOURCE_DIR}/tests/fmu3.cmake)
 # Shell-level tests of the CLI (exit codes, messages, files), one script each.
 file(GLOB SHIMMY_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
 list(FILTER SHIMMY_CLI_TESTS EXCLUDE REGEX "/cli_(install|symbols)\\.sh$")

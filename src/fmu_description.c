@@ -254,6 +254,26 @@ static void write_structure(FILE *f, const fmu_layout *l)
     fputs("    </InitialUnknowns>\n  </ModelStructure>\n", f);
 }
 
+const char *fmu_model_text(const fmu_layout *l)
+{
+    return l->landing ? "Main landing gear at touchdown: slip-spin friction of an elliptic "
+                        "spot, the wheel's spin-up, shock strut and tyre (shimmy)"
+                      : "Main landing gear at touchdown: slip-spin friction of an elliptic "
+                        "spot and the wheel's spin-up under a given load (shimmy)";
+}
+
+void fmu_write_definitions(FILE *f, const shimmy_config *cfg, const fmu_layout *l)
+{
+    fmu_write_units(f, l);
+    fmu_write_types(f, l);
+    fputs("  <LogCategories>\n    <Category name=\"logStatusError\" description=\"errors\"/>\n"
+          "    <Category name=\"logEvents\" description=\"spin-up, lift-off, bottoming\"/>\n"
+          "    <Category name=\"logCalls\" description=\"every FMI call\"/>\n  </LogCategories>\n", f);
+    fprintf(f, "  <DefaultExperiment startTime=\"0\" stopTime=\"%.17g\" tolerance=\"%.17g\" "
+               "stepSize=\"%.17g\"/>\n",
+            cfg->run.t_end, cfg->run.rtol, cfg->run.output_step);
+}
+
 int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l,
                           const char *identifier, const char *model_name)
 {
@@ -264,11 +284,7 @@ int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l
     fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\"", f);
     fmu_xml_attr(f, "modelName", model_name);
     fmu_xml_attr(f, "guid", guid);
-    fmu_xml_attr(f, "description",
-             l->landing ? "Main landing gear at touchdown: slip-spin friction of an elliptic "
-                          "spot, the wheel's spin-up, shock strut and tyre (shimmy)"
-                        : "Main landing gear at touchdown: slip-spin friction of an elliptic "
-                          "spot and the wheel's spin-up under a given load (shimmy)");
+    fmu_xml_attr(f, "description", fmu_model_text(l));
     fputs(" generationTool=\"shimmy " SHIMMY_VERSION_STRING "\" variableNamingConvention=\"structured\"", f);
     fprintf(f, " numberOfEventIndicators=\"%d\">\n", l->nevents);
     fputs("  <ModelExchange", f);
@@ -278,14 +294,7 @@ int fmu_write_description(FILE *f, const shimmy_config *cfg, const fmu_layout *l
     fmu_xml_attr(f, "modelIdentifier", identifier);
     fprintf(f, " canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\""
                " maxOutputDerivativeOrder=\"0\"%s/>\n", caps);
-    fmu_write_units(f, l);
-    fmu_write_types(f, l);
-    fputs("  <LogCategories>\n    <Category name=\"logStatusError\" description=\"errors\"/>\n"
-          "    <Category name=\"logEvents\" description=\"spin-up, lift-off, bottoming\"/>\n"
-          "    <Category name=\"logCalls\" description=\"every FMI call\"/>\n  </LogCategories>\n", f);
-    fprintf(f, "  <DefaultExperiment startTime=\"0\" stopTime=\"%.17g\" tolerance=\"%.17g\" "
-               "stepSize=\"%.17g\"/>\n",
-            cfg->run.t_end, cfg->run.rtol, cfg->run.output_step);
+    fmu_write_definitions(f, cfg, l);
     write_variables(f, l);
     write_structure(f, l);
     fputs("</fmiModelDescription>\n", f);

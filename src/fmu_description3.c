@@ -85,11 +85,7 @@ int fmu_write_description3(FILE *f, const shimmy_config *cfg, const fmu_layout *
     fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"3.0\"", f);
     fmu_xml_attr(f, "modelName", model_name);
     fmu_xml_attr(f, "instantiationToken", guid);
-    fmu_xml_attr(f, "description",
-                 l->landing ? "Main landing gear at touchdown: slip-spin friction of an elliptic "
-                              "spot, the wheel's spin-up, shock strut and tyre (shimmy)"
-                            : "Main landing gear at touchdown: slip-spin friction of an elliptic "
-                              "spot and the wheel's spin-up under a given load (shimmy)");
+    fmu_xml_attr(f, "description", fmu_model_text(l));
     fputs(" generationTool=\"shimmy " SHIMMY_VERSION_STRING
           "\" variableNamingConvention=\"structured\">\n", f);
     fputs("  <ModelExchange", f);
@@ -100,14 +96,7 @@ int fmu_write_description3(FILE *f, const shimmy_config *cfg, const fmu_layout *
     fprintf(f, " canHandleVariableCommunicationStepSize=\"true\" hasEventMode=\"false\""
                " providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\""
                " maxOutputDerivativeOrder=\"0\"%s/>\n", caps);
-    fmu_write_units(f, l);
-    fmu_write_types(f, l);
-    fputs("  <LogCategories>\n    <Category name=\"logStatusError\" description=\"errors\"/>\n"
-          "    <Category name=\"logEvents\" description=\"spin-up, lift-off, bottoming\"/>\n"
-          "    <Category name=\"logCalls\" description=\"every FMI call\"/>\n  </LogCategories>\n", f);
-    fprintf(f, "  <DefaultExperiment startTime=\"0\" stopTime=\"%.17g\" tolerance=\"%.17g\" "
-               "stepSize=\"%.17g\"/>\n",
-            cfg->run.t_end, cfg->run.rtol, cfg->run.output_step);
+    fmu_write_definitions(f, cfg, l);
     fputs("  <ModelVariables>\n", f);
     for (int i = 0; i < l->n; i++)
         write_variable(f, l, &l->var[i]);

@@ -99,6 +99,9 @@ int fmu_write_description3(FILE *f, const shimmy_config *cfg, const fmu_layout *
 void fmu_xml_text(FILE *f, const char *s);
 void fmu_xml_attr(FILE *f, const char *name, const char *value);
 void fmu_write_units(FILE *f, const fmu_layout *l);
+const char *fmu_model_text(const fmu_layout *l); /* the model's description attribute */
+/* units, enumeration types, log categories and the default experiment, in the order of both */
+void fmu_write_definitions(FILE *f, const shimmy_config *cfg, const fmu_layout *l);
 void fmu_write_types(FILE *f, const fmu_layout *l);
 void fmu_write_start(FILE *f, const fmu_var *v); /* a start attribute (FMI 2.0's strings too) */
 void fmu_write_knowns(FILE *f, const fmu_layout *l, int by_vr);

@@ -35,8 +35,8 @@ FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h,
                          t, now);
     double end = t + h;
     /* a step that ends a few ulps from a multiple of run.output_step (the default
-     * experiment's step) ends on it: an importer's t += h then meets shimmy simulate's
-     * samples, k output_step */
+     * experiment's step) ends on it: an importer's (k - 1) h + h then meets shimmy simulate's
+     * samples, k output_step (a time summed over many steps drifts further, docs/fmu.md) */
     double grid = c->cfg.run.output_step, k = nearbyint(end / grid);
     if (k > 0 && fabs(end - k * grid) <= 4.0 * DBL_EPSILON * fabs(end))
         end = k * grid;

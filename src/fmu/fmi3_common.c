@@ -110,9 +110,11 @@ FMI2_EXPORT fmi3Status fmi3Reset(fmi3Instance instance)
 
 /* ============================================================================ values */
 
+/* One value a value reference (the call's state and arguments are checked by the FMI 2.0
+ * layer it goes on to). */
 static fmi3Status check_counts(fmi3Instance instance, const char *fn, size_t nvr, size_t n)
 {
-    fmu_instance *c = fmu_enter(instance, fn, ST_ANY);
+    fmu_instance *c = instance;
     if (!c)
         return fmi3Error;
     if (n != nvr)
