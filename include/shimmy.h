@@ -154,6 +154,21 @@ int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spo
                                const ptrdiff_t stride[3], shimmy_contact_load *out,
                                shimmy_error *err);
 
+/* Where a wrench stands against the spot's limit surface W, the set of wrenches it carries
+ * while it sticks (docs/contact.md): rho <= 1 inside W, 1 on its boundary; (v1, v2, omega),
+ * with v1^2 + v2^2 + (a omega)^2 = 1, is the slip whose unregularised resultants are the
+ * wrench divided by rho: the direction a slip starts in when the wrench reaches the boundary. */
+typedef struct {
+    double rho;
+    double v1, v2, omega;
+    int iterations; /* Newton iterations of the inverse map */
+} shimmy_limit;
+
+/* The gauge of wrench (F1, F2, Mz) for a loaded spot (N > 0) and the slip direction on its
+ * ray; SHIMMY_ESOLVER if the inverse map did not converge. */
+int shimmy_friction_limit(const shimmy_friction *friction, const shimmy_spot *spot, double F1,
+                          double F2, double Mz, shimmy_limit *out, shimmy_error *err);
+
 /* One-shot exact resultants (no preparation kept); for tests and tools. */
 int shimmy_contact_exact(const shimmy_spot *spot, double v1, double v2, double omega,
                          shimmy_contact_load *out, shimmy_error *err);
@@ -205,10 +220,21 @@ typedef enum {
                                  [tyre_vertical]; docs/landing.md) */
 } shimmy_load_kind;
 
+/* How the law treats sticking, where it is set-valued (docs/model.md §2, "Sticking"). */
+typedef enum {
+    SHIMMY_STICK_REGULARISED = 0, /* |v| -> sqrt(|v|^2 + delta^2): one smooth ODE throughout */
+    SHIMMY_STICK_SETVALUED = 1    /* slip with the law itself; stick as a constraint whose
+                                     wrench stays inside the limit surface (shimmy_friction_limit) */
+} shimmy_stick;
+
+/* Name of a treatment ("regularised", "setvalued"); NULL for an unknown code. */
+const char *shimmy_stick_name(shimmy_stick stick);
+
 /* [contact]: the spot, its friction, the normal load and how they vary. */
 typedef struct {
     shimmy_spot spot;               /* values at the nominal load (and constants) */
     shimmy_friction_method method;  /* friction method of simulations; default table */
+    shimmy_stick stick;             /* treatment of sticking; default regularised */
     shimmy_load_kind load;          /* how N varies with time */
     double load_initial;            /* N at t = 0 for the ramp */
     double load_rise_time;          /* s, for the ramp */
@@ -240,6 +266,8 @@ typedef struct {
     double x0, y0, gamma0;    /* initial disturbances, m, m, rad */
     double xdot0, ydot0, gammadot0; /* their rates */
     double max_step;          /* s, 0: CVODE chooses */
+    double spinup_slip;       /* slip w at which spin-up counts as ended, m/s; NaN: the
+                                 treatment's (max(delta, 1e-3 V) regularised, 0 setvalued) */
 } shimmy_run;
 
 typedef enum {

@@ -10,6 +10,12 @@
 static const char *const pressure_names[] = {"uniform", "hertz", "power", NULL};
 static const char *const method_names[] = {"exact", "table", "pade", "ellipsoid", NULL};
 static const char *const load_names[] = {"constant", "ramp", "table", "landing", NULL};
+static const char *const stick_names[] = {"regularised", "setvalued", NULL};
+
+const char *shimmy_stick_name(shimmy_stick stick)
+{
+    return (unsigned)stick < 2u ? stick_names[stick] : NULL;
+}
 
 /* ---------------------------------------------------------------------------------------- */
 /* [contact]                                                                                */
@@ -32,9 +38,11 @@ static const cfg_key contact_keys[] = {
     {"normal_load", CFG_DOUBLE, OFF(contact.spot.N), 0, 1e9, 0, NULL,
      "normal load N (final value of a ramp; with load = table or landing the spot's nominal "
      "load, by default the table's largest or the static load), N", "N"},
-    {"regularisation", CFG_DOUBLE, OFF(contact.spot.delta), 0, 1e3, CFG_REQUIRED, NULL,
-     "regularisation speed delta for v -> 0, m/s", "m/s"},
+    {"regularisation", CFG_DOUBLE, OFF(contact.spot.delta), 0, 1e3, 0, NULL,
+     "regularisation speed delta for v -> 0 (stick = regularised), m/s", "m/s"},
     {"method", CFG_ENUM, OFF(contact.method), 0, 0, 0, method_names, "friction method", ""},
+    {"stick", CFG_ENUM, OFF(contact.stick), 0, 0, 0, stick_names,
+     "treatment of sticking: regularised (delta) or setvalued (stick as a constraint)", ""},
     {"load", CFG_ENUM, OFF(contact.load), 0, 0, 0, load_names, "how the normal load varies", ""},
     {"load_initial", CFG_DOUBLE, OFF(contact.load_initial), 0, 1e9, 0, NULL,
      "normal load at touchdown for the ramp, N", "N"},
@@ -74,6 +82,13 @@ static int contact_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_
     }
     if (!cfg_given(sec, seen, "method"))
         c->method = SHIMMY_FRICTION_TABLE;
+    if (!cfg_given(sec, seen, "stick"))
+        c->stick = SHIMMY_STICK_REGULARISED;
+    /* setvalued never regularises; a delta given beside it stays for stick = regularised */
+    if (c->stick == SHIMMY_STICK_REGULARISED && !cfg_given(sec, seen, "regularisation"))
+        return cfg_missing(sec, seen, "regularisation", " (stick = regularised)", err);
+    if (!cfg_given(sec, seen, "regularisation"))
+        c->spot.delta = 0.0;
     if (!cfg_given(sec, seen, "load"))
         c->load = SHIMMY_LOAD_CONSTANT;
     bool ramp = c->load == SHIMMY_LOAD_RAMP, table = c->load == SHIMMY_LOAD_TABLE;
@@ -180,6 +195,9 @@ static const cfg_key run_keys[] = {
      "initial rate of gamma, rad/s", "rad/s"},
     {"max_step", CFG_DOUBLE, OFF(run.max_step), 0, 1e3, 0, NULL,
      "largest CVODE step, s; 0: no limit", "s"},
+    {"spinup_slip", CFG_DOUBLE, OFF(run.spinup_slip), 0, 1e3, 0, NULL,
+     "slip w at which spin-up counts as ended, m/s (default: max(delta, 1e-3 V) with stick = "
+     "regularised, 0 with setvalued)", "m/s"},
 };
 
 static int run_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen *seen,
@@ -189,6 +207,8 @@ static int run_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen
     cfg_default(sec, seen, "rtol", &cfg->run.rtol, 1e-8);
     cfg_default(sec, seen, "atol", &cfg->run.atol, 1e-10);
     cfg_default(sec, seen, "output_step", &cfg->run.output_step, 1e-3);
+    if (!cfg_given(sec, seen, "spinup_slip"))
+        cfg->run.spinup_slip = NAN_INIT; /* the treatment's own (sim_spinup_slip) */
     return SHIMMY_OK;
 }
 

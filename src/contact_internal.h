@@ -76,4 +76,23 @@ void contact_pade_moments(const contact_shape *shape, double v1, double v2, doub
 void contact_ellipsoid_moments(const contact_shape *shape, double v1, double v2, double aw,
                                double m[CONTACT_NMOMENTS]);
 
+/* ---- the limit surface W (contact_limit.c) ---- */
+
+/* The ray of a wrench through W: gauge rho (rho <= 1 inside W) and the unit direction u of
+ * (v1, v2, a omega) whose resultants phi(u) are parallel to it (rho phi(u) = the wrench). */
+typedef struct {
+    double rho, u[3];
+    int iterations; /* Newton iterations it took */
+} contact_limit_point;
+
+/* Dimensionless resultants phi = (F1 / N, F2 / N, Mz / (N a)) of slip direction u (spot with
+ * N > 0; its delta should be 0). */
+void contact_limit_phi(const shimmy_friction *friction, const shimmy_spot *spot,
+                       const double u[3], double phi[3]);
+
+/* The ray of wrench (F1, F2, Mz) of a spot with N > 0 and delta = 0, Newton's method from
+ * start (a unit u; NULL or failing: from the ellipsoid's guess); -1 if it failed. */
+int contact_limit(const shimmy_friction *friction, const shimmy_spot *spot,
+                  const double wrench[3], const double *start, contact_limit_point *out);
+
 #endif

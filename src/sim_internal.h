@@ -26,6 +26,11 @@ enum { SIM_DELTA = 11, SIM_STROKE = 12, SIM_DELTA_DOT = 13, SIM_STROKE_DOT = 14,
 
 /* Spin-up ends when the slip w first falls to max(delta, SIM_SPINUP_SLIP_RATIO V). */
 #define SIM_SPINUP_SLIP_RATIO 1e-3
+/* With stick = setvalued a slip ends (the spot sticks, or the slip turns) when its speed
+ * |(v1, v2, a omega)| falls to this fraction of run.atol, m/s: far below what the integrator
+ * resolves, so setting the slip to 0 there moves the solution by less than its error. */
+#define SIM_SLIP_EPS_ATOL 100.0
+#define SIM_SLIP_EPS_MIN 1e-7
 
 /* What the right-hand side needs: constant between restarts but for the spot scratch, the
  * counters and the cache of the last friction evaluation. */
@@ -42,6 +47,14 @@ typedef struct {
     shimmy_spot spot;       /* the spot now (recomputed each call when spot_varies) */
     int spot_varies;
     double delta_root;      /* slip w at which spin-up counts as ended (sim_spinup_slip) */
+    double spinup_slip;     /* the configured one, NaN: the treatment's */
+    int setvalued;          /* stick = setvalued: slip unregularised, stick a constraint */
+    int stick;              /* the spot sticks now (setvalued) */
+    double slip_eps;        /* slip speed |(v1, v2, a omega)| at which a slip ends, m/s */
+    int limit_failed;       /* the inverse map of the limit surface failed in a root call */
+    int limit_warm;         /* limit_u holds the last ray's direction (reset at each start, so
+                               a replay repeats every call) */
+    double limit_u[3];
     double spin_shift;      /* CVODE's state holds betad - spin_shift (V/R; 0 in tests) */
     long n_friction, n_jac; /* friction evaluations, Jacobian evaluations of the integrator */
     int last_valid;         /* last friction evaluation, reused by the Jacobian */
@@ -97,6 +110,30 @@ double sim_slip(const sim_data *sd, const double *s);
 /* Jacobian of the right-hand side at (t, s), dense, sd->n square; energy rows zero
  * (modified Newton). */
 int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MAX][NSIM_MAX]);
+
+/* ---- sim_stick.c: the set-valued treatment's stick phases ---- */
+
+/* Accelerations and wrench (into sl->F1, F2, Mz; sl's N and My given) of the stuck spot at
+ * kinematics k with the rolling radius changing at Rdot; -1 if M or G is singular. */
+int sim_stick_accelerations(const gear_model *g, const gear_kinematics *k, const double *s,
+                            double Rdot, shimmy_contact_load *sl, double qdd[SHIMMY_NQ]);
+
+/* Change qd by the impulse of least kinetic energy that turns the slip (v1, v2, omega) of k
+ * into target; -1 if singular. */
+int sim_change_slip(const gear_model *g, const gear_kinematics *k, double gamma, double *qd,
+                    const double target[3]);
+
+/* Set the slip (v1, v2, omega) of state s to target by the impulse of least energy. */
+int sim_set_slip(const sim_data *sd, double *s, const double target[3]);
+
+/* Slip speed |(v1, v2, a omega)| of a state at t. */
+double sim_slip_speed(const sim_data *sd, double t, const double *s);
+
+/* The needed wrench of a state at t as if it stuck, and its ray through W: rho, and u the
+ * slip (v1, v2, omega) of unit |(v1, v2, a omega)| on it; -1 if the inverse map failed, 1 if
+ * the spot carries no load (rho infinite). */
+int sim_stick_limit(sim_data *sd, double t, const double *s, double wrench[3], double *rho,
+                    double u[3]);
 
 /* Roots: the spin-up (while root_spinup), then with the landing model the tyre touching or
  * leaving the runway (delta = 0) and the strut reaching s_max. */
@@ -166,6 +203,11 @@ typedef struct {
     int64_t liftoffs, bottomings; /* the tyre left the runway, the strut reached s_max */
     int32_t in_contact, past_stop; /* for events of an outside integrator: the tyre on the
                                       runway, the strut past s_max */
+    int32_t stick, rapid;         /* setvalued: the spot sticks; switches in a row that came
+                                     within SIM_CHATTER_GAP of the one before */
+    int64_t stick_phases;         /* stick phases begun */
+    double t_stuck, stick_time;   /* start of the stick phase now, time stuck before it */
+    double t_switch;              /* the last switch between stick and slip */
     int64_t done[3];          /* steps, rhs and Jacobian evaluations of earlier integrators */
     int64_t n_friction, n_jac, n_out;
 } sim_point;
@@ -213,6 +255,24 @@ int sample_calls(shimmy_sim *sim, double t, double bound, long *ncalls, shimmy_e
 /* Start the integrator afresh at now if inputs or the state changed, or if it is past now
  * (after samples) where a call needs it at now. */
 int integrator_ready(shimmy_sim *sim, int need_at_now, shimmy_error *err);
+
+/* The error of a CVODE failure flag at the state now. */
+int sim_solver_failure(const shimmy_sim *sim, int flag, shimmy_error *err);
+
+/* Steps, rhs and Jacobian evaluations of the integrator running now (zeros with none). */
+void integrator_counters(const shimmy_sim *sim, long c[3]);
+
+/* Give CVODE the roots of the simulation as it is now (sim_root_count). */
+int roots_init(shimmy_sim *sim);
+
+/* ---- sim_modes.c ---- */
+
+/* A root was found at t: count it, switch stick and slip, restart where needed. */
+int sim_on_roots(shimmy_sim *sim, double t, shimmy_error *err);
+
+/* Before an integrator starts (setvalued): a stick that inputs have broken ends; a slip at eps
+ * or below ends as at its root. */
+int sim_settle_mode(shimmy_sim *sim, shimmy_error *err);
 
 /* Append a call to the log of calls since the base. */
 int log_op(shimmy_sim *sim, int kind, double t_stop, double step, long ncalls, shimmy_error *err);

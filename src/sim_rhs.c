@@ -9,6 +9,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "contact_internal.h"
 #include "sim_internal.h"
 #include "spot_laws.h"
 
@@ -26,6 +27,9 @@ void sim_setup_gear(sim_data *sd, const gear_model *gear, const landing_model *l
     sd->root_spinup = 1;
     sd->contact = &cfg->contact;
     sd->friction = friction;
+    sd->setvalued = cfg->contact.stick == SHIMMY_STICK_SETVALUED;
+    sd->slip_eps = fmax(SIM_SLIP_EPS_ATOL * cfg->run.atol, SIM_SLIP_EPS_MIN);
+    sd->spinup_slip = cfg->run.spinup_slip;
     sim_set_inputs(sd, cfg->run.V, NAN);
 }
 
@@ -55,20 +59,31 @@ void sim_set_inputs(sim_data *sd, double V, double N_input)
         shimmy_spot_at(c, 0.0, &sd->spot);
     else
         spot_at_load(c, N_input, &sd->spot);
-    sd->delta_root = fmax(c->spot.delta, SIM_SPINUP_SLIP_RATIO * V);
+    if (sd->setvalued)
+        sd->spot.delta = 0.0;
+    sd->delta_root = !isnan(sd->spinup_slip) ? sd->spinup_slip
+                     : sd->setvalued           ? 0.0
+                                               : fmax(c->spot.delta, SIM_SPINUP_SLIP_RATIO * V);
     sd->last_valid = 0;
 }
 
 void sim_spot(const sim_data *sd, double t, shimmy_spot *spot)
 {
-    if (sd->spot_varies)
+    if (sd->spot_varies) {
         shimmy_spot_at(sd->contact, t, spot);
-    else
+        if (sd->setvalued)
+            spot->delta = 0.0;
+    } else {
         *spot = sd->spot;
+    }
 }
 
 double sim_spinup_slip(const shimmy_config *cfg)
 {
+    if (!isnan(cfg->run.spinup_slip))
+        return cfg->run.spinup_slip;
+    if (cfg->contact.stick == SHIMMY_STICK_SETVALUED)
+        return 0.0;
     return fmax(cfg->contact.spot.delta, SIM_SPINUP_SLIP_RATIO * cfg->run.V);
 }
 
@@ -94,13 +109,16 @@ static void spot_of_state(const sim_data *sd, double t, const double *s, shimmy_
     if (sd->landing) {
         spot_at_load(sd->contact, landing_tyre_load(&sd->lm, s[SIM_DELTA], s[SIM_DELTA_DOT]),
                      spot);
+        if (sd->setvalued)
+            spot->delta = 0.0;
     } else {
         sim_spot(sd, t, spot);
     }
 }
 
-/* The loads and accelerations of one state at a given spot. */
-static int eval_spot(const sim_data *sd, const shimmy_spot *spot, const double *s,
+/* The loads and accelerations of one state at a given spot, the spot sliding or (stick)
+ * stuck. */
+static int eval_spot(const sim_data *sd, int stick, const shimmy_spot *spot, const double *s,
                      sim_loads *l, shimmy_contact_load *sl, double qdd[NQ])
 {
     const double *q = s, *qd = s + NQ;
@@ -109,7 +127,28 @@ static int eval_spot(const sim_data *sd, const shimmy_spot *spot, const double *
     const gear_model *g = gear_at(sd, s, &tmp);
     l->R = g->R;
     gear_contact_kinematics(g, sd->V, q, qd, &l->k);
+    if (stick) { /* N and My of the spot, the wrench of the constraint */
+        shimmy_friction_eval(sd->friction, spot, 0.0, 0.0, 0.0, sl);
+        double Rdot = sd->landing && s[SIM_DELTA] > 0 ? -sd->lm.rfac * s[SIM_DELTA_DOT] : 0.0;
+        int rc = sim_stick_accelerations(g, &l->k, s, Rdot, sl, qdd);
+        gear_load_from_spot(&l->k, sl, &l->load);
+        if (sd->landing)
+            landing_forces_at(&sd->lm, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
+                              s[SIM_STROKE_DOT], hypot(l->load.Fx, l->load.Fy), &l->v);
+        return rc;
+    }
     shimmy_friction_eval(sd->friction, spot, l->k.v1, l->k.v2, l->k.omega, sl);
+    if (sd->setvalued) { /* inside the ball |slip| < eps, where a slip ends, the law goes
+                            linearly to 0: an integrator's trial step across it sees no jump */
+        const double aw = spot->a * l->k.omega;
+        const double speed = sqrt(l->k.v1 * l->k.v1 + l->k.v2 * l->k.v2 + aw * aw);
+        if (speed < sd->slip_eps) {
+            const double f = speed / sd->slip_eps;
+            sl->F1 *= f;
+            sl->F2 *= f;
+            sl->Mz *= f;
+        }
+    }
     gear_load_from_spot(&l->k, sl, &l->load);
     gear_generalized_forces(g, &l->load, Q);
     if (sd->landing)
@@ -118,12 +157,63 @@ static int eval_spot(const sim_data *sd, const shimmy_spot *spot, const double *
     return gear_accelerations(g, q, qd, Q, qdd);
 }
 
+double sim_slip_speed(const sim_data *sd, double t, const double *s)
+{
+    shimmy_spot spot;
+    gear_kinematics k;
+    gear_model tmp;
+    spot_of_state(sd, t, s, &spot);
+    gear_contact_kinematics(gear_at(sd, s, &tmp), sd->V, s, s + NQ, &k);
+    const double aw = spot.a * k.omega;
+    return sqrt(k.v1 * k.v1 + k.v2 * k.v2 + aw * aw);
+}
+
+int sim_stick_limit(sim_data *sd, double t, const double *s, double wrench[3], double *rho,
+                    double u[3])
+{
+    shimmy_spot spot;
+    spot_of_state(sd, t, s, &spot);
+    sim_loads l;
+    shimmy_contact_load sl;
+    double qdd[NQ];
+    if (eval_spot(sd, 1, &spot, s, &l, &sl, qdd) != 0)
+        return -1;
+    wrench[0] = sl.F1;
+    wrench[1] = sl.F2;
+    wrench[2] = sl.Mz;
+    if (!(spot.N > 0.0)) {
+        *rho = INFINITY;
+        u[0] = 1.0;
+        u[1] = u[2] = 0.0;
+        return 1;
+    }
+    contact_limit_point p;
+    if (contact_limit(sd->friction, &spot, wrench, sd->limit_warm ? sd->limit_u : NULL, &p))
+        return -1;
+    memcpy(sd->limit_u, p.u, sizeof p.u); /* the next call starts here */
+    sd->limit_warm = 1;
+    *rho = p.rho;
+    u[0] = p.u[0];
+    u[1] = p.u[1];
+    u[2] = p.u[2] / spot.a;
+    return 0;
+}
+
+int sim_set_slip(const sim_data *sd, double *s, const double target[3])
+{
+    gear_model tmp;
+    const gear_model *g = gear_at(sd, s, &tmp);
+    gear_kinematics k;
+    gear_contact_kinematics(g, sd->V, s, s + NQ, &k);
+    return sim_change_slip(g, &k, s[G], s + NQ, target);
+}
+
 int sim_eval(sim_data *sd, double t, const double *s, sim_loads *l, double qdd[NQ])
 {
     shimmy_contact_load sl;
     if (sd->spot_varies || sd->landing)
         spot_of_state(sd, t, s, &sd->spot);
-    int rc = eval_spot(sd, &sd->spot, s, l, &sl, qdd);
+    int rc = eval_spot(sd, sd->stick, &sd->spot, s, l, &sl, qdd);
     sd->n_friction++;
     sd->last_t = t;
     memcpy(sd->last_s, s, (size_t)sd->n * sizeof *s);
@@ -137,7 +227,7 @@ int sim_eval_at(const sim_data *sd, double t, const double *s, sim_loads *l, dou
     shimmy_spot spot;
     shimmy_contact_load sl;
     spot_of_state(sd, t, s, &spot);
-    return eval_spot(sd, &spot, s, l, &sl, qdd);
+    return eval_spot(sd, sd->stick, &spot, s, l, &sl, qdd);
 }
 
 /* Energy rates: work of the aircraft on the gear (-V Fx, and a driven attachment's on the
@@ -263,8 +353,11 @@ static int jacobian_point(sim_data *sd, double t, const double *s, sim_loads *l,
 }
 
 /* Columns of the contact loads' generalised forces in (gamma, xd, yd, gd, bd). */
+/* The contact loads' columns; with energy_rows also the rows of the aircraft's work and the
+ * friction dissipation (their rates -V Fx and -(F.vc + Mz omega + My betad)). */
 static void contact_columns(const gear_model *g, const gear_kinematics *k, const gear_load *load,
-                            double JL[3][3], double J[NSIM_MAX][NSIM_MAX])
+                            double JL[3][3], double V, const double *qd, int energy_rows,
+                            double J[NSIM_MAX][NSIM_MAX])
 {
     double c = k->cos_psi, sn = k->sin_psi;
     /* d(v1, v2, omega)/d s_j and dpsi/d s_j for the columns that matter */
@@ -295,6 +388,17 @@ static void contact_columns(const gear_model *g, const gear_kinematics *k, const
         J[NQ + Y][j] = dFy;
         J[NQ + G][j] = -g->tc * dFx + g->e * dFy + g->cos_a * dMz;
         J[NQ + B][j] = -g->R * dFx;
+        if (energy_rows) {
+            J[SIM_E_AIRCRAFT][j] = -V * dFx;
+            J[SIM_E_FRICTION][j] = -(dFx * k->vcx + load->Fx * dvcx + dFy * k->vcy +
+                                     load->Fy * dvcy + dMz * k->omega + load->Mz * dom +
+                                     (j == NQ + B ? load->My : 0.0));
+        }
+    }
+    if (energy_rows) {
+        J[SIM_E_DAMPING][NQ + X] = 2.0 * g->kdx * qd[X];
+        J[SIM_E_DAMPING][NQ + Y] = 2.0 * g->kdy * qd[Y];
+        J[SIM_E_DAMPING][NQ + G] = 2.0 * g->kdg * qd[G];
     }
 }
 
@@ -359,8 +463,35 @@ static int landing_columns(sim_data *sd, double t, const double *s, const sim_lo
     return 0;
 }
 
+/* The stuck gear's Jacobian by forward differences of its rates: no friction law in them, so
+ * a column costs one cheap evaluation. Energy columns zero (nothing depends on them). */
+static int stick_jacobian(sim_data *sd, double t, const double *s, double J[NSIM_MAX][NSIM_MAX])
+{
+    double f0[NSIM_MAX], f[NSIM_MAX], sp[NSIM_MAX];
+    if (sim_rates(sd, t, s, f0) != 0)
+        return 1;
+    for (int j = 0; j < sd->n; j++) {
+        int energy = (j >= 2 * NQ && j < NSIM_STATE) || j >= SIM_E_STRUT;
+        for (int i = 0; i < sd->n; i++)
+            J[i][j] = 0.0;
+        if (energy)
+            continue;
+        int position = j < NQ || j == SIM_DELTA || j == SIM_STROKE;
+        memcpy(sp, s, (size_t)sd->n * sizeof *s);
+        sp[j] += 1e-7 * (fabs(s[j]) + (position ? 1e-3 : 1e-2));
+        double h = sp[j] - s[j];
+        if (sim_rates(sd, t, sp, f) != 0)
+            return 1;
+        for (int i = 0; i < sd->n; i++)
+            J[i][j] = (f[i] - f0[i]) / h;
+    }
+    return 0;
+}
+
 int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MAX][NSIM_MAX])
 {
+    if (sd->stick)
+        return stick_jacobian(sd, t, s, J);
     sim_loads l;
     shimmy_contact_load sl;
     double qdd[NQ];
@@ -375,7 +506,7 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MA
     const gear_model *g = gear_at(sd, s, &tmp);
     double JL[3][3];
     friction_jacobian(sd, &l.k, &sl, JL);
-    contact_columns(g, &l.k, &l.load, JL, J);
+    contact_columns(g, &l.k, &l.load, JL, sd->V, s + NQ, sd->setvalued, J);
     gear_columns(g, s + NQ, qdd, J);
     /* rows of qdd = M^-1 (d r / d s) */
     for (int j = 0; j < 2 * NQ; j++) {
@@ -387,8 +518,10 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MA
     }
     if (sd->landing && landing_columns(sd, t, s, &l, qdd, J) != 0)
         return 1;
-    /* energy rows are left zero: they feed nothing back, so Newton converges on them in one
-     * step whatever their rows are (a modified Newton, exact on the gear rows). */
+    /* the regularised law leaves the energy rows zero: they feed nothing back, so Newton
+     * converges on them whatever their rows are (a modified Newton, exact on the gear rows).
+     * With setvalued the power of the micro-slip while the spot spins (-V dFx/dv1 ~ 1e9 W s/m)
+     * makes the lag of that modified Newton on them ~1 J a step: its rows are filled. */
     return 0;
 }
 
@@ -417,13 +550,23 @@ int sim_cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *us
  * (docs/model.md §3). */
 int sim_cvode_root(sunrealtype t, N_Vector y, sunrealtype *gout, void *user)
 {
-    (void)t;
     sim_data *sd = user;
     double s[NSIM_MAX];
     sim_to_physical(sd, N_VGetArrayPointer(y), s);
     int n = 0;
-    if (sd->root_spinup)
+    if (sd->root_spinup && !sd->stick)
         gout[n++] = sim_slip(sd, s) - sd->delta_root;
+    if (sd->setvalued && !sd->stick) {
+        gout[n++] = sim_slip_speed(sd, t, s) - sd->slip_eps;
+    } else if (sd->setvalued) {
+        double w[3], rho, u[3];
+        int rc = sim_stick_limit(sd, t, s, w, &rho, u);
+        if (rc < 0) {
+            sd->limit_failed = 1;
+            return -1;
+        }
+        gout[n++] = rc ? -1.0 : 1.0 - rho;
+    }
     if (sd->landing) {
         gout[n++] = s[SIM_DELTA];
         gout[n++] = s[SIM_STROKE] - sd->lm.smax;
@@ -433,14 +576,17 @@ int sim_cvode_root(sunrealtype t, N_Vector y, sunrealtype *gout, void *user)
 
 int sim_root_count(const sim_data *sd)
 {
-    return (sd->root_spinup ? 1 : 0) + (sd->landing ? 2 : 0);
+    return (sd->root_spinup && !sd->stick ? 1 : 0) + (sd->setvalued ? 1 : 0) +
+           (sd->landing ? 2 : 0);
 }
 
 /* The slip falls to the threshold; the tyre touches or leaves; the strut reaches s_max. */
 void sim_root_directions(const sim_data *sd, int *dir)
 {
     int n = 0;
-    if (sd->root_spinup)
+    if (sd->root_spinup && !sd->stick)
+        dir[n++] = -1;
+    if (sd->setvalued) /* the slip falls to eps; the wrench reaches the boundary of W */
         dir[n++] = -1;
     if (sd->landing) {
         dir[n++] = 0;

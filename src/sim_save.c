@@ -6,7 +6,7 @@
 #include "sim_internal.h"
 
 #define SAVE_MAGIC "SHIMMYS1"
-#define SAVE_VERSION 3 /* 3: the driven attachment, samples and events */
+#define SAVE_VERSION 4 /* 3: the driven attachment, samples and events; 4: stick and slip */
 
 typedef struct {
     char magic[8];

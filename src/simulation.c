@@ -25,6 +25,7 @@
 
 #define G_STD 9.80665
 #define SIM_MAX_STEPS 1000000L /* steps within one CVode call */
+#define SIM_SETVALUED_JAC_STEPS 2L /* steps between Jacobians with stick = setvalued */
 
 enum { X = SHIMMY_X, Y = SHIMMY_Y, G = SHIMMY_GAMMA, B = SHIMMY_BETA, NQ = SHIMMY_NQ };
 
@@ -37,40 +38,6 @@ static void silent(int code, const char *module, const char *function, char *msg
     (void)function;
     (void)msg;
     (void)user;
-}
-
-static int solver_failure(const shimmy_sim *sim, int flag, shimmy_error *err)
-{
-    const double *s = sim->now.s;
-    char *name = CVodeGetReturnFlagName(flag), vertical[200] = "";
-    if (sim->sd.landing)
-        snprintf(vertical, sizeof vertical,
-                 ", tyre deflection %.6g m, stroke %.6g m, their rates %.6g, %.6g m/s",
-                 s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT], s[SIM_STROKE_DOT]);
-    int st = shimmy_error_set(
-        err, SHIMMY_ESOLVER,
-        "CVODE failed at t = %.9g s: %s (%d); state x = %.6g m, y = %.6g m, gamma = %.6g rad, "
-        "xdot = %.6g m/s, ydot = %.6g m/s, gammadot = %.6g rad/s, betadot = %.6g rad/s, "
-        "slip w = %.6g m/s%s",
-        sim->now.t, name ? name : "?", flag, s[X], s[Y], s[G], s[NQ + X], s[NQ + Y], s[NQ + G],
-        s[NQ + B], sim_slip(&sim->sd, s), vertical);
-    free(name);
-    return st;
-}
-
-/* Steps, rhs evaluations (the linear solver's included) and Jacobians of the integrator
- * running now (zeros with none). */
-static void integrator_counters(const shimmy_sim *sim, long c[3])
-{
-    long nfels = 0;
-    c[0] = c[1] = c[2] = 0;
-    if (!sim->mem)
-        return;
-    CVodeGetNumSteps(sim->mem, &c[0]);
-    CVodeGetNumRhsEvals(sim->mem, &c[1]);
-    CVodeGetNumLinRhsEvals(sim->mem, &nfels);
-    CVodeGetNumJacEvals(sim->mem, &c[2]);
-    c[1] += nfels;
 }
 
 /* Add the finished integrator's counters to those carried across restarts, then free it. */
@@ -95,20 +62,6 @@ void integrator_free(shimmy_sim *sim)
     sim->y = sim->abstol = NULL;
 }
 
-/* The roots of the simulation as it is now (sim_root_count). */
-static int roots_init(shimmy_sim *sim)
-{
-    int n = sim_root_count(&sim->sd), dir[3];
-    int flag = CVodeRootInit(sim->mem, n, n ? sim_cvode_root : NULL);
-    if (!flag && n) {
-        sim_root_directions(&sim->sd, dir);
-        flag = CVodeSetRootDirection(sim->mem, dir);
-    }
-    if (!flag && n)
-        flag = CVodeSetNoInactiveRootWarn(sim->mem);
-    return flag;
-}
-
 /* CVODE's options, all set afresh at every start: a restart is the same whatever came before. */
 static int integrator_options(shimmy_sim *sim)
 {
@@ -117,6 +70,7 @@ static int integrator_options(shimmy_sim *sim)
     int flag = CVodeInit(mem, sim_cvode_rhs, sim->now.t, sim->y);
     if (!flag)
         flag = CVodeSVtolerances(mem, run->rtol, sim->abstol);
+
     if (!flag)
         flag = CVodeSetUserData(mem, &sim->sd);
     if (!flag)
@@ -127,6 +81,12 @@ static int integrator_options(shimmy_sim *sim)
         flag = CVodeSetJacFn(mem, sim_cvode_jac);
     if (!flag)
         flag = CVodeSetMaxNumSteps(mem, SIM_MAX_STEPS);
+    /* the set-valued law's stiffness moves with the spin (~ f N / (a |omega|)): a Jacobian
+     * older than two steps costs Newton failures and glitches (docs/touchdown.md, measured) */
+    if (!flag && sim->sd.setvalued)
+        flag = CVodeSetJacEvalFrequency(mem, SIM_SETVALUED_JAC_STEPS);
+    if (!flag && sim->sd.setvalued)
+        flag = CVodeSetLSetupFrequency(mem, SIM_SETVALUED_JAC_STEPS);
     if (!flag && run->max_step > 0)
         flag = CVodeSetMaxStep(mem, run->max_step);
     if (!flag)
@@ -142,6 +102,13 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
     sim->sd.lm.driven = sim->now.driven;
     sim->sd.spin_shift = sim->now.V / cfg->gear.R;
+    sim->sd.limit_warm = 0;
+    int rc = sim->sd.setvalued ? sim_settle_mode(sim, err) : SHIMMY_OK;
+    if (rc) {
+        sim->failed = 1;
+        return rc;
+    }
+    sim->sd.stick = sim->now.stick;
     sim->sd.root_spinup = !sim->now.spun_up;
     const int n = sim->sd.n;
     sim->y = N_VNew_Serial(n, sim->ctx);
@@ -174,7 +141,7 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     int flag = integrator_options(sim);
     if (flag) {
         sim->failed = 1;
-        return solver_failure(sim, flag, err);
+        return sim_solver_failure(sim, flag, err);
     }
     sim->now.n_friction = sim->sd.n_friction;
     sim->now.n_jac = sim->sd.n_jac;
@@ -200,36 +167,6 @@ static void take_state(shimmy_sim *sim, double t)
 {
     sim->now.t = t;
     sim_to_physical(&sim->sd, N_VGetArrayPointer(sim->y), sim->now.s);
-}
-
-/* A root was found at t: which (CVODE's root info, in the order of sim_cvode_root). */
-static int on_roots(shimmy_sim *sim, double t)
-{
-    int info[3] = {0, 0, 0}, n = 0, flag = CVodeGetRootInfo(sim->mem, info);
-    if (flag)
-        return flag;
-    int spun = 0;
-    if (sim->sd.root_spinup)
-        spun = info[n++] != 0;
-    if (sim->sd.landing) {
-        if (info[n] < 0) { /* delta falls through 0: the tyre leaves the runway */
-            if (sim->now.liftoffs++ == 0)
-                sim->now.t_liftoff = t;
-        }
-        if (info[n] != 0)
-            sim->now.in_contact = info[n] > 0;
-        if (info[n + 1] > 0) {
-            sim->now.bottomings++;
-            sim->now.past_stop = 1;
-        }
-    }
-    if (spun) {
-        sim->now.spun_up = 1;
-        sim->now.t_spinup = t;
-        sim->sd.root_spinup = 0;
-        return roots_init(sim);
-    }
-    return 0;
 }
 
 /* ============================================================================ simulation */
@@ -289,6 +226,8 @@ static int reset_to(shimmy_sim *sim, double t, const double *state, shimmy_error
     sim->now.t_spinup = NAN;
     sim->now.t_liftoff = NAN;
     sim->now.attach_z = sim->now.attach_vz = sim->now.t_attach = NAN;
+    sim->now.t_stuck = NAN;
+    sim->now.t_switch = -INFINITY;
     sim->sd.lm.driven = 0;
     sim_set_inputs(&sim->sd, sim->now.V, sim->now.N_input);
     if (sim->sd.landing) {
@@ -363,7 +302,7 @@ int advance_calls(shimmy_sim *sim, double t_stop, double step,
     *ncalls = 0;
     int flag = CVodeSetStopTime(sim->mem, t_stop);
     if (flag)
-        return solver_failure(sim, flag, err);
+        return sim_solver_failure(sim, flag, err);
     sim->bound = t_stop;
     for (;;) {
         if (max_calls >= 0 && *ncalls >= max_calls)
@@ -373,10 +312,11 @@ int advance_calls(shimmy_sim *sim, double t_stop, double step,
         (*ncalls)++;
         take_state(sim, t);
         if (flag < 0)
-            return solver_failure(sim, flag, err);
+            return sim_solver_failure(sim, flag, err);
         if (flag == CV_ROOT_RETURN) {
-            if ((flag = on_roots(sim, t)) != 0)
-                return solver_failure(sim, flag, err);
+            int rc = sim_on_roots(sim, t, err);
+            if (rc)
+                return rc;
             continue;
         }
         int stop = smp && smp->sample ? smp->sample(smp->user, sim) : 0;
@@ -430,16 +370,14 @@ int step_call(shimmy_sim *sim, double t_limit, shimmy_error *err)
 {
     int flag = CVodeSetStopTime(sim->mem, t_limit);
     if (flag)
-        return solver_failure(sim, flag, err);
+        return sim_solver_failure(sim, flag, err);
     sim->bound = t_limit;
     double t = sim->now.t;
     flag = CVode(sim->mem, t_limit, sim->y, &t, CV_ONE_STEP);
     take_state(sim, t);
     if (flag < 0)
-        return solver_failure(sim, flag, err);
-    if (flag == CV_ROOT_RETURN && (flag = on_roots(sim, t)) != 0)
-        return solver_failure(sim, flag, err);
-    return SHIMMY_OK;
+        return sim_solver_failure(sim, flag, err);
+    return flag == CV_ROOT_RETURN ? sim_on_roots(sim, t, err) : SHIMMY_OK;
 }
 
 int shimmy_sim_step(shimmy_sim *sim, double t_limit, shimmy_error *err)
@@ -470,7 +408,7 @@ int sample_calls(shimmy_sim *sim, double t, double bound, long *ncalls, shimmy_e
     if (isfinite(bound)) {
         int flag = CVodeSetStopTime(sim->mem, bound);
         if (flag)
-            return solver_failure(sim, flag, err);
+            return sim_solver_failure(sim, flag, err);
         sim->bound = bound;
     }
     for (;;) {
@@ -479,10 +417,11 @@ int sample_calls(shimmy_sim *sim, double t, double bound, long *ncalls, shimmy_e
         (*ncalls)++;
         take_state(sim, tr);
         if (flag < 0)
-            return solver_failure(sim, flag, err);
+            return sim_solver_failure(sim, flag, err);
         if (flag == CV_ROOT_RETURN) {
-            if ((flag = on_roots(sim, tr)) != 0)
-                return solver_failure(sim, flag, err);
+            int rc = sim_on_roots(sim, tr, err);
+            if (rc)
+                return rc;
             continue;
         }
         return SHIMMY_OK;
