@@ -108,8 +108,9 @@ int cmd_simulate(int argc, char **argv)
     if (status)
         return cli_fail(cmd, &err);
 
-    printf("touchdown of %s (%s friction), written to %s/\n", config ? config : "RG-1",
-           shimmy_friction_method_name(cfg.contact.method), out);
+    printf("touchdown of %s (%s friction, %s sticking), written to %s/\n",
+           config ? config : "RG-1", shimmy_friction_method_name(cfg.contact.method),
+           shimmy_stick_name(cfg.contact.stick), out);
     print_value("spin-up time", sum.spinup_time, "s");
     print_value("max |n_x|", sum.max_abs_nx_g, "g");
     print_value("max |n_x| after spin-up", sum.max_abs_nx_after_spinup_g, "g");
@@ -137,6 +138,8 @@ int cmd_simulate(int argc, char **argv)
             printf("  %-28s none\n", "tyre lift-offs");
         printf("  %-28s %ld\n", "strut bottomed", sum.bottomings);
     }
+    if (cfg.contact.stick == SHIMMY_STICK_SETVALUED)
+        printf("  %-28s %ld, %.6g s in all\n", "stick phases", sum.stick_phases, sum.stick_time);
     printf("  %-28s %ld steps, %ld rhs evaluations, %.3f s\n", "solver", sum.steps,
            sum.rhs_evaluations, sum.wall_seconds);
     return 0;

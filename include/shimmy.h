@@ -498,6 +498,8 @@ typedef struct {
     double max_n_z, t_max_n_z;          /* sprung-mass load factor (F_s + L) / (m_s g) */
     double t_liftoff;                   /* first time the tyre left the runway, s */
     long liftoffs, bottomings;          /* times the tyre left the runway, the strut hit s_max */
+    long stick_phases;                  /* stick = setvalued: stick phases begun (0 otherwise) */
+    double stick_time;                  /* their total time, s */
     long rhs_evaluations, steps;
     long jacobian_evaluations;          /* Jacobians built (analytic or by CVODE) */
     long friction_evaluations;          /* calls of shimmy_friction_eval, all purposes */
@@ -672,6 +674,12 @@ int shimmy_sim_sample_at(shimmy_sim *sim, double t, double t_bound, shimmy_error
 
 /* Times the tyre left the runway, the strut reached s_max (landing model; 0 otherwise). */
 long shimmy_sim_liftoffs(const shimmy_sim *sim);
+
+/* With stick = setvalued: 1 while the spot sticks, else 0; the stick phases begun so far and
+ * their total time, s (0 with the regularised law). */
+int shimmy_sim_sticks(const shimmy_sim *sim);
+long shimmy_sim_stick_phases(const shimmy_sim *sim);
+double shimmy_sim_stick_time(const shimmy_sim *sim);
 long shimmy_sim_bottomings(const shimmy_sim *sim);
 
 /* Work counters since the last reset. */
@@ -701,7 +709,9 @@ int shimmy_sim_restore(shimmy_sim *sim, const void *buf, size_t size, shimmy_err
  * those of the view. x: x, y, gamma, beta, their rates (beta_dot physical), the work of the
  * aircraft, friction and damping dissipation, and for a landing model delta, stroke,
  * delta_dot, stroke_dot, strut and tyre dissipation, less the stroke and its rate while the
- * attachment is driven. An advance after a view starts the integrator afresh there.
+ * attachment is driven. An advance after a view starts the integrator afresh there. The view
+ * needs the smooth law: with stick = setvalued set_view, rates and the event calls answer
+ * SHIMMY_EINVAL.
  * ========================================================================================== */
 
 /* Entries of x (11, 17, or 15 with the attachment driven). */

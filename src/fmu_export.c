@@ -270,6 +270,11 @@ int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *opt, c
     int rc = options_check(opt, &id, err);
     if (rc)
         return rc;
+    if (cfg->contact.stick == SHIMMY_STICK_SETVALUED)
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "fmu: [contact] stick = setvalued has no smooth right-hand side "
+                                "for Model Exchange: expected stick = regularised (the FMU "
+                                "offers both interfaces)");
     if (!binary)
         return shimmy_error_set(err, SHIMMY_EIO,
                                 "fmu: no FMU binary (shimmy_fmi2.so) found: expected it "

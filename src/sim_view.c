@@ -144,10 +144,25 @@ void shimmy_sim_ode_state(const shimmy_sim *sim, double *x)
         x[i] = sim->now.s[idx[i]];
 }
 
+/* The set-valued law has no smooth right-hand side for an outside integrator. */
+static int refuse_setvalued(const shimmy_sim *sim, const char *call, shimmy_error *err)
+{
+    if (!sim->sd.setvalued)
+        return SHIMMY_OK;
+    return shimmy_error_set(err, SHIMMY_EINVAL,
+                            "%s: stick = setvalued switches between stick and slip at roots of "
+                            "its own and has no smooth right-hand side for an outside "
+                            "integrator: expected stick = regularised",
+                            call);
+}
+
 int shimmy_sim_set_view(shimmy_sim *sim, double t, const double *x, shimmy_error *err)
 {
     if (sim->failed)
         return refuse_failed(sim, err);
+    int rc = refuse_setvalued(sim, "set_view", err);
+    if (rc)
+        return rc;
     int idx[NSIM_MAX], n = ode_map(sim, idx);
     if (!isfinite(t))
         return shimmy_error_set(err, SHIMMY_EINVAL, "time %g: expected a finite time", t);
@@ -167,6 +182,9 @@ int shimmy_sim_set_view(shimmy_sim *sim, double t, const double *x, shimmy_error
 
 int shimmy_sim_rates(shimmy_sim *sim, double *xdot, shimmy_error *err)
 {
+    int rc = refuse_setvalued(sim, "rates", err);
+    if (rc)
+        return rc;
     double f[NSIM_MAX];
     const double *s = sim->now.s;
     if (sim_rates(&sim->sd, sim->now.t, s, f) != 0) {
@@ -193,7 +211,9 @@ int shimmy_sim_event_count(const shimmy_sim *sim)
 
 int shimmy_sim_event_indicators(shimmy_sim *sim, double *g, shimmy_error *err)
 {
-    (void)err;
+    int rc = refuse_setvalued(sim, "event_indicators", err);
+    if (rc)
+        return rc;
     const double *s = sim->now.s;
     g[0] = sim_slip(&sim->sd, s) - sim->sd.delta_root;
     if (sim->sd.landing) {
@@ -205,7 +225,9 @@ int shimmy_sim_event_indicators(shimmy_sim *sim, double *g, shimmy_error *err)
 
 int shimmy_sim_event_update(shimmy_sim *sim, int *changed, shimmy_error *err)
 {
-    (void)err;
+    int rc = refuse_setvalued(sim, "event_update", err);
+    if (rc)
+        return rc;
     sim_point *p = &sim->now;
     const double *s = p->s;
     int c = 0;
@@ -238,4 +260,20 @@ long shimmy_sim_liftoffs(const shimmy_sim *sim)
 long shimmy_sim_bottomings(const shimmy_sim *sim)
 {
     return (long)sim->now.bottomings;
+}
+
+int shimmy_sim_sticks(const shimmy_sim *sim)
+{
+    return sim->now.stick ? 1 : 0;
+}
+
+long shimmy_sim_stick_phases(const shimmy_sim *sim)
+{
+    return (long)sim->now.stick_phases;
+}
+
+double shimmy_sim_stick_time(const shimmy_sim *sim)
+{
+    const sim_point *p = &sim->now;
+    return p->stick_time + (p->stick ? p->t - p->t_stuck : 0.0);
 }

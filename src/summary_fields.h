@@ -36,6 +36,8 @@ static const struct {
 #undef F
     {"liftoffs", offsetof(shimmy_summary, liftoffs), SUMMARY_LONG},
     {"bottomings", offsetof(shimmy_summary, bottomings), SUMMARY_LONG},
+    {"stick_phases", offsetof(shimmy_summary, stick_phases), SUMMARY_LONG},
+    {"stick_time", offsetof(shimmy_summary, stick_time), SUMMARY_DOUBLE},
     {"rhs_evaluations", offsetof(shimmy_summary, rhs_evaluations), SUMMARY_LONG},
     {"steps", offsetof(shimmy_summary, steps), SUMMARY_LONG},
     {"jacobian_evaluations", offsetof(shimmy_summary, jacobian_evaluations), SUMMARY_LONG},

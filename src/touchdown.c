@@ -328,6 +328,8 @@ static void summary_fill(const run_samples *r, const shimmy_sim *sim, shimmy_sum
         sum->liftoffs = (long)sim->now.liftoffs;
         sum->bottomings = (long)sim->now.bottomings;
     }
+    sum->stick_phases = shimmy_sim_stick_phases(sim);
+    sum->stick_time = shimmy_sim_stick_time(sim);
     sum->energy_error = r->e_scale > 0 ? r->e_resid / r->e_scale : 0.0;
     shimmy_sim_counters c;
     shimmy_sim_get_counters(sim, &c);

@@ -75,6 +75,9 @@ int shimmy_friction_make(shimmy_friction_method method, const shimmy_spot *spot,
 void shimmy_friction_delete(shimmy_friction *friction);
 void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *spot, double v1,
                           double v2, double omega, shimmy_contact_load *out);
+typedef struct { double rho; double v1, v2, omega; int iterations; } shimmy_limit;
+int shimmy_friction_limit(const shimmy_friction *friction, const shimmy_spot *spot, double F1,
+                          double F2, double Mz, shimmy_limit *out, shimmy_error *err);
 int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spot *spot, size_t n,
                                const double *v1, const double *v2, const double *omega,
                                const ptrdiff_t stride[3], shimmy_contact_load *out,
@@ -141,6 +144,8 @@ typedef struct {
     double max_n_z, t_max_n_z;
     double t_liftoff;
     long liftoffs, bottomings;
+    long stick_phases;
+    double stick_time;
     long rhs_evaluations, steps;
     long jacobian_evaluations;
     long friction_evaluations;
@@ -187,6 +192,9 @@ int shimmy_sim_set_attachment(shimmy_sim *sim, double z, double vz, shimmy_error
 int shimmy_sim_driven(const shimmy_sim *sim);
 int shimmy_sim_sample_at(shimmy_sim *sim, double t, double t_bound, shimmy_error *err);
 long shimmy_sim_liftoffs(const shimmy_sim *sim);
+int shimmy_sim_sticks(const shimmy_sim *sim);
+long shimmy_sim_stick_phases(const shimmy_sim *sim);
+double shimmy_sim_stick_time(const shimmy_sim *sim);
 long shimmy_sim_bottomings(const shimmy_sim *sim);
 int shimmy_sim_ode_count(const shimmy_sim *sim);
 const char *shimmy_sim_ode_name(const shimmy_sim *sim, int i);

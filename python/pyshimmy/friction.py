@@ -190,6 +190,17 @@ class Spot:
         r = sharp.resultants(v1, v2, omega, method)
         return LimitSurface(v1, v2, omega, r.F1, r.F2, r.Mz)
 
+    def limit(self, F1, F2, Mz, method=None):
+        """Where the wrench (F1, F2, Mz) (N, N, N m, on the wheel, spot frame) stands against
+        the limit surface W, the wrenches the spot carries while it sticks: returns (rho,
+        (v1, v2, omega)), rho <= 1 inside W and 1 on its boundary, and the unit slip direction
+        (v1^2 + v2^2 + (a omega)^2 = 1) whose unregularised resultants are the wrench / rho."""
+        out = ffi.new("shimmy_limit *")
+        err = new_error()
+        check(lib.shimmy_friction_limit(self.law(method), self._spot, float(F1), float(F2),
+                                        float(Mz), out, err), err)
+        return out.rho, (out.v1, out.v2, out.omega)
+
     def write_curves(self, directory):
         """directory/curves.csv, curves.png, curves_error.png: `shimmy contact --curves`."""
         err = new_error()

@@ -256,6 +256,18 @@ class Simulation:
             return lib.shimmy_sim_spinup_time(self._sim)
 
     @property
+    def sticks(self):
+        """With stick = setvalued: True while the spot sticks."""
+        with self._lock:
+            return bool(lib.shimmy_sim_sticks(self._sim))
+
+    @property
+    def stick_phases(self):
+        """With stick = setvalued: (stick phases begun so far, their total time in s)."""
+        with self._lock:
+            return (lib.shimmy_sim_stick_phases(self._sim), lib.shimmy_sim_stick_time(self._sim))
+
+    @property
     def V(self):
         """Aircraft speed, m/s; setting it restarts the integrator at the current time."""
         with self._lock:
