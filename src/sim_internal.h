@@ -267,6 +267,11 @@ int roots_init(shimmy_sim *sim);
 
 /* ---- sim_modes.c ---- */
 
+/* Switches closer than SIM_CHATTER_GAP s to the one before, SIM_CHATTER_MAX times in a row,
+ * are chattering: the run stops with an error rather than switch on for ever. */
+#define SIM_CHATTER_GAP 1e-9
+#define SIM_CHATTER_MAX 64
+
 /* A root was found at t: count it, switch stick and slip, restart where needed. */
 int sim_on_roots(shimmy_sim *sim, double t, shimmy_error *err);
 

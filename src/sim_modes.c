@@ -71,11 +71,6 @@ int roots_init(shimmy_sim *sim)
     return flag;
 }
 
-/* Switches closer than SIM_CHATTER_GAP s to the one before, SIM_CHATTER_MAX times in a row,
- * are chattering: the run stops with an error rather than switch on for ever. */
-#define SIM_CHATTER_GAP 1e-9
-#define SIM_CHATTER_MAX 64
-
 /* Set the slip now to target (v1, v2, omega); the kinetic energy the impulse adds (at most
  * that of a slip of 2 eps) goes into e0, so friction's account keeps only its work. */
 static int move_slip(shimmy_sim *sim, const double target[3], shimmy_error *err)
