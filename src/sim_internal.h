@@ -55,6 +55,7 @@ typedef struct {
     int limit_warm;         /* limit_u holds the last ray's direction (reset at each start, so
                                a replay repeats every call) */
     double limit_u[3];
+    double bound_emin, bound_c; /* the inner bound of W (sim_limit_bound_init) */
     double spin_shift;      /* CVODE's state holds betad - spin_shift (V/R; 0 in tests) */
     long n_friction, n_jac; /* friction evaluations, Jacobian evaluations of the integrator */
     int last_valid;         /* last friction evaluation, reused by the Jacobian */
@@ -73,6 +74,18 @@ typedef struct {
 /* Fill sd for cfg with a prepared friction law (may be NULL here; then set sd->friction). */
 int sim_setup(sim_data *sd, const shimmy_config *cfg, const shimmy_friction *friction,
               shimmy_error *err);
+
+/* The gear of a state: the model's, with the rolling radius of the tyre's deflection (tmp
+ * holds it). */
+const gear_model *sim_gear_at(const sim_data *sd, const double *s, gear_model *tmp);
+
+/* The spot of a state at time t: the load law's, or the tyre's load. */
+void sim_spot_of_state(const sim_data *sd, double t, const double *s, shimmy_spot *spot);
+
+/* Loads and accelerations of a state at a spot, the spot sliding or (stick) stuck; sd
+ * untouched; non-zero if M(q) or the constraint is singular. */
+int sim_eval_spot(const sim_data *sd, int stick, const shimmy_spot *spot, const double *s,
+                  sim_loads *l, shimmy_contact_load *sl, double qdd[SHIMMY_NQ]);
 
 /* The same with the gear's (and the landing model's, NULL for none) constants computed
  * already (a model's). */
@@ -123,6 +136,14 @@ int sim_stick_accelerations(const gear_model *g, const gear_kinematics *k, const
 int sim_change_slip(const gear_model *g, const gear_kinematics *k, double gamma, double *qd,
                     const double target[3]);
 
+/* The inner bound of W for a constant spot (bound_emin; 0 for a spot that changes): a root call
+ * deep inside W costs no law evaluation. SIM_BOUND_SAMPLES slip directions, the least sample
+ * lowered by SIM_BOUND_MARGIN. */
+#define SIM_BOUND_SAMPLES 400
+#define SIM_BOUND_MARGIN 0.97
+#define SIM_BOUND_CHEAP 0.9
+void sim_limit_bound_init(sim_data *sd);
+
 /* Set the slip (v1, v2, omega) of state s to target by the impulse of least energy. */
 int sim_set_slip(const sim_data *sd, double *s, const double target[3]);
 
@@ -131,7 +152,8 @@ double sim_slip_speed(const sim_data *sd, double t, const double *s);
 
 /* The needed wrench of a state at t as if it stuck, and its ray through W: rho, and u the
  * slip (v1, v2, omega) of unit |(v1, v2, a omega)| on it; -1 if the inverse map failed, 1 if
- * the spot carries no load (rho infinite). */
+ * the spot carries no load (rho infinite). With u NULL (a root) and the bound of
+ * sim_limit_bound_init at most SIM_BOUND_CHEAP, rho is that bound instead (returns 2). */
 int sim_stick_limit(sim_data *sd, double t, const double *s, double wrench[3], double *rho,
                     double u[3]);
 
@@ -271,6 +293,16 @@ int roots_init(shimmy_sim *sim);
  * are chattering: the run stops with an error rather than switch on for ever. */
 #define SIM_CHATTER_GAP 1e-9
 #define SIM_CHATTER_MAX 64
+
+/* Steps between Jacobians of the slip phases of stick = setvalued; CVODE's defaults (SUNDIALS
+ * 6: a Jacobian at most 51 steps old, a linear-solver setup every 20). */
+#define SIM_SLIP_JAC_STEPS 2L
+#define SIM_CVODE_MSBJ 51L
+#define SIM_CVODE_MSBP 20L
+
+/* CVODE's Jacobian age for the mode now with stick = setvalued (SIM_SLIP_JAC_STEPS while the
+ * unregularised law slips, CVODE's defaults while stuck); the regularised law's untouched. */
+int sim_jacobian_frequency(shimmy_sim *sim);
 
 /* A root was found at t: count it, switch stick and slip, restart where needed. */
 int sim_on_roots(shimmy_sim *sim, double t, shimmy_error *err);

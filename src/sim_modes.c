@@ -177,6 +177,18 @@ int sim_settle_mode(shimmy_sim *sim, shimmy_error *err)
     return speed <= sim->sd.slip_eps ? slip_ends(sim, err) : SHIMMY_OK;
 }
 
+int sim_jacobian_frequency(shimmy_sim *sim)
+{
+    /* the unregularised law's stiffness moves with the spin (~ f N / (a |omega|)): a Jacobian
+     * older than two steps costs Newton failures and glitches (docs/touchdown.md, measured);
+     * the stuck gear's stays put, and CVODE's default serves */
+    if (!sim->sd.setvalued)
+        return 0;
+    const int slip = !sim->sd.stick;
+    int flag = CVodeSetJacEvalFrequency(sim->mem, slip ? SIM_SLIP_JAC_STEPS : SIM_CVODE_MSBJ);
+    return flag ? flag : CVodeSetLSetupFrequency(sim->mem, slip ? SIM_SLIP_JAC_STEPS : SIM_CVODE_MSBP);
+}
+
 /* Go on from the state now with the same integrator, afresh (CVodeReInit: order 1, a new
  * first step), its counters carried over first. */
 static int integrator_reinit(shimmy_sim *sim, shimmy_error *err)
@@ -196,6 +208,8 @@ static int integrator_reinit(shimmy_sim *sim, shimmy_error *err)
         flag = CVodeSetStopTime(sim->mem, sim->bound);
     if (!flag)
         flag = roots_init(sim);
+    if (!flag)
+        flag = sim_jacobian_frequency(sim);
     return flag ? sim_solver_failure(sim, flag, err) : SHIMMY_OK;
 }
 

@@ -9,7 +9,6 @@
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "contact_internal.h"
 #include "sim_internal.h"
 #include "spot_laws.h"
 
@@ -88,7 +87,7 @@ double sim_spinup_slip(const shimmy_config *cfg)
 }
 
 /* The gear of a state: the model's, with the rolling radius of the tyre's deflection. */
-static const gear_model *gear_at(const sim_data *sd, const double *s, gear_model *tmp)
+const gear_model *sim_gear_at(const sim_data *sd, const double *s, gear_model *tmp)
 {
     if (!sd->landing)
         return &sd->gear;
@@ -100,11 +99,11 @@ static const gear_model *gear_at(const sim_data *sd, const double *s, gear_model
 double sim_slip(const sim_data *sd, const double *s)
 {
     gear_model tmp;
-    return gear_slip(gear_at(sd, s, &tmp), sd->V, s + NQ);
+    return gear_slip(sim_gear_at(sd, s, &tmp), sd->V, s + NQ);
 }
 
 /* The spot of a state at time t: the load law's, or the tyre's load. */
-static void spot_of_state(const sim_data *sd, double t, const double *s, shimmy_spot *spot)
+void sim_spot_of_state(const sim_data *sd, double t, const double *s, shimmy_spot *spot)
 {
     if (sd->landing) {
         spot_at_load(sd->contact, landing_tyre_load(&sd->lm, s[SIM_DELTA], s[SIM_DELTA_DOT]),
@@ -118,13 +117,13 @@ static void spot_of_state(const sim_data *sd, double t, const double *s, shimmy_
 
 /* The loads and accelerations of one state at a given spot, the spot sliding or (stick)
  * stuck. */
-static int eval_spot(const sim_data *sd, int stick, const shimmy_spot *spot, const double *s,
-                     sim_loads *l, shimmy_contact_load *sl, double qdd[NQ])
+int sim_eval_spot(const sim_data *sd, int stick, const shimmy_spot *spot, const double *s,
+                  sim_loads *l, shimmy_contact_load *sl, double qdd[NQ])
 {
     const double *q = s, *qd = s + NQ;
     double Q[NQ];
     gear_model tmp;
-    const gear_model *g = gear_at(sd, s, &tmp);
+    const gear_model *g = sim_gear_at(sd, s, &tmp);
     l->R = g->R;
     gear_contact_kinematics(g, sd->V, q, qd, &l->k);
     if (stick) { /* N and My of the spot, the wrench of the constraint */
@@ -157,63 +156,12 @@ static int eval_spot(const sim_data *sd, int stick, const shimmy_spot *spot, con
     return gear_accelerations(g, q, qd, Q, qdd);
 }
 
-double sim_slip_speed(const sim_data *sd, double t, const double *s)
-{
-    shimmy_spot spot;
-    gear_kinematics k;
-    gear_model tmp;
-    spot_of_state(sd, t, s, &spot);
-    gear_contact_kinematics(gear_at(sd, s, &tmp), sd->V, s, s + NQ, &k);
-    const double aw = spot.a * k.omega;
-    return sqrt(k.v1 * k.v1 + k.v2 * k.v2 + aw * aw);
-}
-
-int sim_stick_limit(sim_data *sd, double t, const double *s, double wrench[3], double *rho,
-                    double u[3])
-{
-    shimmy_spot spot;
-    spot_of_state(sd, t, s, &spot);
-    sim_loads l;
-    shimmy_contact_load sl;
-    double qdd[NQ];
-    if (eval_spot(sd, 1, &spot, s, &l, &sl, qdd) != 0)
-        return -1;
-    wrench[0] = sl.F1;
-    wrench[1] = sl.F2;
-    wrench[2] = sl.Mz;
-    if (!(spot.N > 0.0)) {
-        *rho = INFINITY;
-        u[0] = 1.0;
-        u[1] = u[2] = 0.0;
-        return 1;
-    }
-    contact_limit_point p;
-    if (contact_limit(sd->friction, &spot, wrench, sd->limit_warm ? sd->limit_u : NULL, &p))
-        return -1;
-    memcpy(sd->limit_u, p.u, sizeof p.u); /* the next call starts here */
-    sd->limit_warm = 1;
-    *rho = p.rho;
-    u[0] = p.u[0];
-    u[1] = p.u[1];
-    u[2] = p.u[2] / spot.a;
-    return 0;
-}
-
-int sim_set_slip(const sim_data *sd, double *s, const double target[3])
-{
-    gear_model tmp;
-    const gear_model *g = gear_at(sd, s, &tmp);
-    gear_kinematics k;
-    gear_contact_kinematics(g, sd->V, s, s + NQ, &k);
-    return sim_change_slip(g, &k, s[G], s + NQ, target);
-}
-
 int sim_eval(sim_data *sd, double t, const double *s, sim_loads *l, double qdd[NQ])
 {
     shimmy_contact_load sl;
     if (sd->spot_varies || sd->landing)
-        spot_of_state(sd, t, s, &sd->spot);
-    int rc = eval_spot(sd, sd->stick, &sd->spot, s, l, &sl, qdd);
+        sim_spot_of_state(sd, t, s, &sd->spot);
+    int rc = sim_eval_spot(sd, sd->stick, &sd->spot, s, l, &sl, qdd);
     sd->n_friction++;
     sd->last_t = t;
     memcpy(sd->last_s, s, (size_t)sd->n * sizeof *s);
@@ -226,8 +174,8 @@ int sim_eval_at(const sim_data *sd, double t, const double *s, sim_loads *l, dou
 {
     shimmy_spot spot;
     shimmy_contact_load sl;
-    spot_of_state(sd, t, s, &spot);
-    return eval_spot(sd, sd->stick, &spot, s, l, &sl, qdd);
+    sim_spot_of_state(sd, t, s, &spot);
+    return sim_eval_spot(sd, sd->stick, &spot, s, l, &sl, qdd);
 }
 
 /* Energy rates: work of the aircraft on the gear (-V Fx, and a driven attachment's on the
@@ -337,9 +285,9 @@ static int jacobian_point(sim_data *sd, double t, const double *s, sim_loads *l,
         return rc;
     }
     if (sd->spot_varies || sd->landing)
-        spot_of_state(sd, t, s, &sd->spot);
+        sim_spot_of_state(sd, t, s, &sd->spot);
     gear_model tmp;
-    const gear_model *g = gear_at(sd, s, &tmp);
+    const gear_model *g = sim_gear_at(sd, s, &tmp);
     l->R = g->R;
     gear_contact_kinematics(g, sd->V, q, qd, &l->k);
     *sl = sd->last_spot_load;
@@ -503,7 +451,7 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MA
     if (jacobian_point(sd, t, s, &l, &sl, qdd) != 0)
         return 1;
     gear_model tmp;
-    const gear_model *g = gear_at(sd, s, &tmp);
+    const gear_model *g = sim_gear_at(sd, s, &tmp);
     double JL[3][3];
     friction_jacobian(sd, &l.k, &sl, JL);
     contact_columns(g, &l.k, &l.load, JL, sd->V, s + NQ, sd->setvalued, J);
@@ -543,53 +491,4 @@ int sim_cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *us
         for (int j = 0; j < sd->n; j++)
             SM_ELEMENT_D(Jm, i, j) = J[i][j];
     return 0;
-}
-
-/* Root: the slip w falls to the spin-up threshold. While the spot still slides in spin or
- * sideways, w hovers at mm/s for tens of ms after the wheel has in effect spun up
- * (docs/model.md §3). */
-int sim_cvode_root(sunrealtype t, N_Vector y, sunrealtype *gout, void *user)
-{
-    sim_data *sd = user;
-    double s[NSIM_MAX];
-    sim_to_physical(sd, N_VGetArrayPointer(y), s);
-    int n = 0;
-    if (sd->root_spinup && !sd->stick)
-        gout[n++] = sim_slip(sd, s) - sd->delta_root;
-    if (sd->setvalued && !sd->stick) {
-        gout[n++] = sim_slip_speed(sd, t, s) - sd->slip_eps;
-    } else if (sd->setvalued) {
-        double w[3], rho, u[3];
-        int rc = sim_stick_limit(sd, t, s, w, &rho, u);
-        if (rc < 0) {
-            sd->limit_failed = 1;
-            return -1;
-        }
-        gout[n++] = rc ? -1.0 : 1.0 - rho;
-    }
-    if (sd->landing) {
-        gout[n++] = s[SIM_DELTA];
-        gout[n++] = s[SIM_STROKE] - sd->lm.smax;
-    }
-    return 0;
-}
-
-int sim_root_count(const sim_data *sd)
-{
-    return (sd->root_spinup && !sd->stick ? 1 : 0) + (sd->setvalued ? 1 : 0) +
-           (sd->landing ? 2 : 0);
-}
-
-/* The slip falls to the threshold; the tyre touches or leaves; the strut reaches s_max. */
-void sim_root_directions(const sim_data *sd, int *dir)
-{
-    int n = 0;
-    if (sd->root_spinup && !sd->stick)
-        dir[n++] = -1;
-    if (sd->setvalued) /* the slip falls to eps; the wrench reaches the boundary of W */
-        dir[n++] = -1;
-    if (sd->landing) {
-        dir[n++] = 0;
-        dir[n++] = 1;
-    }
 }

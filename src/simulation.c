@@ -25,7 +25,6 @@
 
 #define G_STD 9.80665
 #define SIM_MAX_STEPS 1000000L /* steps within one CVode call */
-#define SIM_SETVALUED_JAC_STEPS 2L /* steps between Jacobians with stick = setvalued */
 
 enum { X = SHIMMY_X, Y = SHIMMY_Y, G = SHIMMY_GAMMA, B = SHIMMY_BETA, NQ = SHIMMY_NQ };
 
@@ -81,12 +80,8 @@ static int integrator_options(shimmy_sim *sim)
         flag = CVodeSetJacFn(mem, sim_cvode_jac);
     if (!flag)
         flag = CVodeSetMaxNumSteps(mem, SIM_MAX_STEPS);
-    /* the set-valued law's stiffness moves with the spin (~ f N / (a |omega|)): a Jacobian
-     * older than two steps costs Newton failures and glitches (docs/touchdown.md, measured) */
-    if (!flag && sim->sd.setvalued)
-        flag = CVodeSetJacEvalFrequency(mem, SIM_SETVALUED_JAC_STEPS);
-    if (!flag && sim->sd.setvalued)
-        flag = CVodeSetLSetupFrequency(mem, SIM_SETVALUED_JAC_STEPS);
+    if (!flag)
+        flag = sim_jacobian_frequency(sim);
     if (!flag && run->max_step > 0)
         flag = CVodeSetMaxStep(mem, run->max_step);
     if (!flag)
@@ -103,6 +98,7 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
     sim->sd.lm.driven = sim->now.driven;
     sim->sd.spin_shift = sim->now.V / cfg->gear.R;
     sim->sd.limit_warm = 0;
+    sim_limit_bound_init(&sim->sd);
     int rc = sim->sd.setvalued ? sim_settle_mode(sim, err) : SHIMMY_OK;
     if (rc) {
         sim->failed = 1;
