@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cjson/cJSON.h>
 #include <omp.h>
 
 #include "bench_util.h"
@@ -63,12 +62,6 @@ static double worst_rel(const shimmy_summary *a, const shimmy_summary *b, const 
         }
     }
     return w;
-}
-
-static double json_num(const cJSON *o, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
 int main(int argc, char **argv)
@@ -148,49 +141,23 @@ int main(int argc, char **argv)
     }
 
     /* the SciPy peer: same equations, ellipsoid law, same tolerances */
-    char cmd[2048], dir[1024];
-    snprintf(dir, sizeof dir, "%s", __FILE__);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
-    snprintf(cmd, sizeof cmd,
-             "/usr/bin/python3 '%s/peer/touchdown_peer.py' --rtol %.17g --atol %.17g "
-             "--set delta=%.17g --set t_end=%.17g --set output_step=%.17g",
-             dir, cfg.run.rtol, cfg.run.atol, cfg.contact.spot.delta, cfg.run.t_end,
-             cfg.run.output_step);
-    FILE *p = popen(cmd, "r");
-    char buf[8192] = "";
-    size_t got = p ? fread(buf, 1, sizeof buf - 1, p) : 0;
-    buf[got] = '\0';
-    int rc = p ? pclose(p) : -1;
-    cJSON *o = rc == 0 ? cJSON_Parse(buf) : NULL;
-    if (!o) {
-        printf("\npeer: did not run (%s)\n", cmd);
+    char dir[1024];
+    bench_dir_of(__FILE__, dir, sizeof dir);
+    shimmy_summary ps;
+    double peer[3];
+    if (bench_run_peer(dir, &cfg, &ps, peer))
         return 0;
-    }
-    shimmy_summary ps = {0};
-    ps.spinup_time = json_num(o, "spinup_time");
-    ps.max_abs_nx_g = json_num(o, "max_abs_nx_g");
-    ps.max_abs_nx_after_spinup_g = json_num(o, "max_abs_nx_after_spinup_g");
-    ps.max_abs_ny_g = json_num(o, "max_abs_ny_g");
-    ps.max_abs_ny_after_spinup_g = json_num(o, "max_abs_ny_after_spinup_g");
-    ps.max_abs_x = json_num(o, "max_abs_x");
-    ps.max_abs_y = json_num(o, "max_abs_y");
-    ps.max_abs_gamma = json_num(o, "max_abs_gamma");
-    double pw = json_num(o, "wall_seconds");
+    double pw = peer[0];
     const char *which = "", *which2 = "";
     int me = SHIMMY_FRICTION_ELLIPSOID, md = cfg.contact.method;
     double wpe = worst_rel(&res[me], &ps, &which), wde = worst_rel(&res[md], &res[0], &which2);
     printf("\nSciPy peer (solve_ivp BDF, ellipsoid law, same rtol/atol): %.3f s, %g rhs, %g "
            "Jacobians\n",
-           pw, json_num(o, "rhs_evaluations"), json_num(o, "jacobian_evaluations"));
+           pw, peer[1], peer[2]);
     printf("  vs C ellipsoid: worst rel. diff. %.2e (%s); C is %.0f times faster\n",
            wpe, which, pw / wall[me]);
     printf("  C default (%s) is %.0f times faster than the peer; it differs from C exact by %.2e "
            "(%s)\n",
            shimmy_friction_method_name((shimmy_friction_method)md), pw / wall[md], wde, which2);
-    cJSON_Delete(o);
     return 0;
 }

@@ -164,8 +164,9 @@ typedef struct {
     int iterations; /* Newton iterations of the inverse map */
 } shimmy_limit;
 
-/* The gauge of wrench (F1, F2, Mz) for a loaded spot (N > 0) and the slip direction on its
- * ray; SHIMMY_ESOLVER if the inverse map did not converge. */
+/* The gauge of wrench (F1, F2, Mz) for a loaded spot (N > 0, checked against the law as by
+ * shimmy_friction_eval_array; delta is ignored) and the slip direction on its ray;
+ * SHIMMY_ESOLVER if the inverse map did not converge. */
 int shimmy_friction_limit(const shimmy_friction *friction, const shimmy_spot *spot, double F1,
                           double F2, double Mz, shimmy_limit *out, shimmy_error *err);
 

@@ -317,6 +317,7 @@ int shimmy_config_rg1(shimmy_config *cfg, shimmy_error *err)
 /* What an override batch changed, for the rules checked after the whole batch. */
 typedef struct {
     bool exponent; /* pressure_exponent was set */
+    bool stick;    /* contact.stick was set */
 } override_notes;
 
 /* Split "section.key=value" in buf; NULL key on a malformed assignment. */
@@ -361,6 +362,8 @@ static void override_alternatives(shimmy_config *cfg, const char *section, const
             c->spot.exponent = c->spot.pressure == SHIMMY_PRESSURE_HERTZ ? 0.5 : 0.0;
         if (!strcmp(key, "pressure_exponent"))
             notes->exponent = true;
+        if (!strcmp(key, "stick"))
+            notes->stick = true;
     }
 }
 
@@ -424,6 +427,17 @@ static int override_rules(const shimmy_config *cfg, const override_notes *notes,
         return shimmy_error_set(err, SHIMMY_ECONFIG,
                                 "contact.load = table has no load_table: expected "
                                 "contact.load_table with it");
+    /* the regularised law needs its delta: a file without one was written for setvalued */
+    if (notes->stick && c->stick == SHIMMY_STICK_REGULARISED && !(c->spot.delta > 0))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "contact.stick = regularised has no regularisation (delta = 0): "
+                                "expected contact.regularisation > 0 with it");
+    if (c->stick == SHIMMY_STICK_SETVALUED && c->method == SHIMMY_FRICTION_PADE)
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "contact.stick = setvalued with method = pade: the Pade law's map "
+                                "of slip directions is not one to one (docs/contact.md section "
+                                "8), so its limit surface has no gauge: expected method = exact, "
+                                "table or ellipsoid");
     if (cfg->has_landing && cfg->landing.weight == SHIMMY_WEIGHT_TAKEOFF &&
         isnan(cfg->landing.takeoff_mass))
         return shimmy_error_set(err, SHIMMY_ECONFIG,

@@ -89,6 +89,12 @@ static int contact_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_
         return cfg_missing(sec, seen, "regularisation", " (stick = regularised)", err);
     if (!cfg_given(sec, seen, "regularisation"))
         c->spot.delta = 0.0;
+    if (c->stick == SHIMMY_STICK_SETVALUED && c->method == SHIMMY_FRICTION_PADE)
+        return cfg_unused(sec, seen, "stick",
+                          "= setvalued with method = pade: the Pade law's map of slip directions "
+                          "is not one to one (docs/contact.md section 8), so its limit surface "
+                          "has no gauge: expected method = exact, table or ellipsoid",
+                          err);
     if (!cfg_given(sec, seen, "load"))
         c->load = SHIMMY_LOAD_CONSTANT;
     bool ramp = c->load == SHIMMY_LOAD_RAMP, table = c->load == SHIMMY_LOAD_TABLE;

@@ -238,13 +238,9 @@ void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *sp
     regularise(spot, v1, v2, omega, out);
 }
 
-int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spot *spot, size_t n,
-                               const double *v1, const double *v2, const double *omega,
-                               const ptrdiff_t stride[3], shimmy_contact_load *out,
-                               shimmy_error *err)
+int contact_check_law(const shimmy_friction *friction, const shimmy_spot *spot,
+                      shimmy_error *err)
 {
-    if (!friction || !spot || (n > 0 && (!v1 || !v2 || !omega || !stride || !out)))
-        return shimmy_error_set(err, SHIMMY_EINVAL, "friction array: a NULL argument");
     int status = shimmy_spot_check(spot, err);
     if (status)
         return status;
@@ -259,6 +255,19 @@ int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spo
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "spot: b/a = %g: the table law was prepared for b/a in [%g, %g]",
                                 aspect, friction->aspect_min, friction->aspect_max);
+    return SHIMMY_OK;
+}
+
+int shimmy_friction_eval_array(const shimmy_friction *friction, const shimmy_spot *spot, size_t n,
+                               const double *v1, const double *v2, const double *omega,
+                               const ptrdiff_t stride[3], shimmy_contact_load *out,
+                               shimmy_error *err)
+{
+    if (!friction || !spot || (n > 0 && (!v1 || !v2 || !omega || !stride || !out)))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "friction array: a NULL argument");
+    int status = contact_check_law(friction, spot, err);
+    if (status)
+        return status;
     for (size_t i = 0; i < n; i++) {
         const double x = v1[(ptrdiff_t)i * stride[0]], y = v2[(ptrdiff_t)i * stride[1]],
                      w = omega[(ptrdiff_t)i * stride[2]];

@@ -76,6 +76,11 @@ void contact_pade_moments(const contact_shape *shape, double v1, double v2, doub
 void contact_ellipsoid_moments(const contact_shape *shape, double v1, double v2, double aw,
                                double m[CONTACT_NMOMENTS]);
 
+/* A spot checked against a prepared law: the domain, the law's pressure exponent, for the
+ * table its b/a inside the prepared range (contact.c). */
+int contact_check_law(const shimmy_friction *friction, const shimmy_spot *spot,
+                      shimmy_error *err);
+
 /* ---- the limit surface W (contact_limit.c) ---- */
 
 /* The ray of a wrench through W: gauge rho (rho <= 1 inside W) and the unit direction u of

@@ -77,7 +77,8 @@ static void turn(const double u[3], const double e1[3], const double e2[3], doub
     unit3(out);
 }
 
-/* Newton from u on the ray of lh (unit); 0 when converged with phi on the ray's side. */
+/* Newton from u on the ray of lh (unit); 0 when converged with phi on the ray's side, -1 when
+ * it converged on the opposite ray or failed. *iterations counts every iteration. */
 static int newton(const shimmy_friction *fr, const shimmy_spot *spot, const double lh[3],
                   double u[3], double phi[3], int *iterations)
 {
@@ -86,9 +87,10 @@ static int newton(const shimmy_friction *fr, const shimmy_spot *spot, const doub
     across(fr, spot, u, p1, p2, r, phi);
     for (int it = 0; it < LIMIT_MAX_ITER; it++) {
         double size = sqrt(dot3(phi, phi));
-        if (hypot(r[0], r[1]) <= LIMIT_TOL * size && dot3(phi, lh) > 0.0) {
+        /* converged: on the ray, or on the opposite one (then the caller starts elsewhere) */
+        if (hypot(r[0], r[1]) <= LIMIT_TOL * size) {
             *iterations += it;
-            return 0;
+            return dot3(phi, lh) > 0.0 ? 0 : -1;
         }
         double e1[3], e2[3], J[2][2], ut[3], rt[2], pt[3];
         complete_basis(u, e1, e2);
@@ -99,8 +101,10 @@ static int newton(const shimmy_friction *fr, const shimmy_spot *spot, const doub
             J[1][k] = (rt[1] - r[1]) / LIMIT_FD_STEP;
         }
         double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-        if (!(fabs(det) > 0.0) || !isfinite(det))
+        if (!(fabs(det) > 0.0) || !isfinite(det)) {
+            *iterations += it + 1;
             return -1;
+        }
         double d1 = -(J[1][1] * r[0] - J[0][1] * r[1]) / det;
         double d2 = -(J[0][0] * r[1] - J[1][0] * r[0]) / det;
         double len = hypot(d1, d2);
@@ -111,6 +115,7 @@ static int newton(const shimmy_friction *fr, const shimmy_spot *spot, const doub
         turn(u, e1, e2, d1, d2, u);
         across(fr, spot, u, p1, p2, r, phi);
     }
+    *iterations += LIMIT_MAX_ITER;
     return -1;
 }
 
@@ -167,7 +172,7 @@ int contact_limit(const shimmy_friction *friction, const shimmy_spot *spot,
 int shimmy_friction_limit(const shimmy_friction *friction, const shimmy_spot *spot, double F1,
                           double F2, double Mz, shimmy_limit *out, shimmy_error *err)
 {
-    int status = shimmy_spot_check(spot, err);
+    int status = contact_check_law(friction, spot, err);
     if (status)
         return status;
     if (!(spot->N > 0.0))

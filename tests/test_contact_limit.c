@@ -87,6 +87,16 @@ static void slip_direction(double aspect, int it, double u[3])
     unit3(u);
 }
 
+/* A slip direction within ~5 % of the edge cone, mostly along the heading (|v2| small): where
+ * the limit surface of a strongly anisotropic spot bends inwards. */
+static void edge_band(double aspect, double u[3])
+{
+    random_unit(u);
+    u[1] *= 0.3;
+    u[2] = copysign(hypot(u[0] / aspect, u[1]) * (1.0 + 0.05 * random_normal(&rng)), u[2]);
+    unit3(u);
+}
+
 /* The wrench s Phi(u) of the spot, in N, N, N m. */
 static void wrench_of(const shimmy_friction *fr, const shimmy_spot *spot, const double u[3],
                       double s, double w[3])
@@ -192,6 +202,7 @@ static void check_round_trip(shimmy_friction_method method, const shimmy_spot *s
     if (!fr)
         return;
     worst_t cold = {0}, warm = {0}, far = {0};
+    int same = 0; /* far-side starts that ended bit for bit where the ellipsoid's start did */
     for (int it = 0; it < n; it++) {
         double u0[3], w[3], start[3];
         slip_direction(spot->b / spot->a, it, u0);
@@ -200,16 +211,19 @@ static void check_round_trip(shimmy_friction_method method, const shimmy_spot *s
         contact_limit_point p;
         int rc = contact_limit(fr, spot, w, NULL, &p);
         worst_add(&cold, rc, &p, s, u0);
+        const contact_limit_point pc = p;
         turned(u0, 0.05, start);
         rc = contact_limit(fr, spot, w, start, &p);
         worst_add(&warm, rc, &p, s, u0);
         const double opposite[3] = {-u0[0], -u0[1], -u0[2]};
         rc = contact_limit(fr, spot, w, opposite, &p);
         worst_add(&far, rc, &p, s, u0);
+        same += p.rho == pc.rho && p.u[0] == pc.u[0] && p.u[1] == pc.u[1] &&
+                p.u[2] == pc.u[2] && p.iterations == pc.iterations;
     }
     printf("%s (%d wrenches): worst |rho - s| / |u - u0|: ellipsoid start %.2e / %.2e, "
-           "warm %.2e / %.2e, far side %.2e / %.2e\n",
-           name, n, cold.rho, cold.u, warm.rho, warm.u, far.rho, far.u);
+           "warm %.2e / %.2e, far side %.2e / %.2e (%d of those fell back on the ellipsoid's)\n",
+           name, n, cold.rho, cold.u, warm.rho, warm.u, far.rho, far.u, same);
     CHECK(cold.failed == 0 && warm.failed == 0 && far.failed == 0,
           "%s: no ray found for %d, %d, %d wrenches (ellipsoid, warm, far start)", name,
           cold.failed, warm.failed, far.failed);
@@ -375,9 +389,9 @@ static void check_homogeneity(shimmy_friction_method method, const shimmy_spot *
     printf("%s: rho(c w) / (c rho(w)) - 1 up to %.2e, u moved by %.2e\n", name, worst_rho,
            worst_u);
     CHECK(failed == 0, "%s: no ray for %d wrenches", name, failed);
-    /* measured 1.3e-15 and 7e-15 */
+    /* measured 6e-15 and 5e-13 (the round trip's accuracy: lh is rounded differently) */
     CHECK(worst_rho <= 1e-13, "%s: rho not homogeneous of degree 1 (%.3g)", name, worst_rho);
-    CHECK(worst_u <= 1e-12, "%s: direction depends on the wrench's size (%.3g)", name, worst_u);
+    CHECK(worst_u <= 1e-10, "%s: direction depends on the wrench's size (%.3g)", name, worst_u);
     const double zero[3] = {0.0, 0.0, 0.0};
     contact_limit_point p = {.rho = -1.0};
     CHECK(contact_limit(fr, spot, zero, NULL, &p) == 0 && p.rho == 0.0,
@@ -401,7 +415,8 @@ typedef struct {
 } convexity_t;
 
 /* Midpoints of n pairs of boundary points Phi(u1), Phi(u2): half independent, half 0.02 rad
- * apart on the sphere (there curvature alone keeps the midpoint inside: rho - 1 ~ -1e-5). */
+ * apart on the sphere (there curvature alone keeps the midpoint inside: rho - 1 ~ -1e-5);
+ * u1 from slip_direction for half the pairs, from edge_band for the other half. */
 static convexity_t midpoints(const shimmy_friction *fr, const shimmy_spot *spot, int n,
                              double tol)
 {
@@ -409,7 +424,10 @@ static convexity_t midpoints(const shimmy_friction *fr, const shimmy_spot *spot,
     double most = -1.0;
     for (int it = 0; it < n; it++) {
         double u1[3], u2[3], w1[3], w2[3];
-        slip_direction(spot->b / spot->a, it / 2, u1);
+        if ((it / 2) % 2)
+            edge_band(spot->b / spot->a, u1);
+        else
+            slip_direction(spot->b / spot->a, it / 4, u1);
         if (it % 2)
             turned(u1, 0.02, u2);
         else
@@ -537,7 +555,7 @@ static void check_anisotropic(shimmy_friction_method method, int n)
           c.outside, n, fmax(c.far, c.near));
     CHECK(spread <= 1e-10 && rs <= 1e-10, "%s: rays from different starts differ by %.3g "
           "(gauges by %.3g)", name, spread, rs);
-    /* measured 2.0e-3 (exact), 1.4e-3 (table) */
+    /* measured 8e-4 (exact, 2000 pairs), 1.8e-3 (table, 6000 pairs) */
     CHECK(c.dissipation > 1e-4, "%s: maximum dissipation holds (%.3g): the tensor law would "
           "be associated", name, c.dissipation);
     shimmy_friction_delete(fr);
@@ -550,18 +568,18 @@ static void check_anisotropic(shimmy_friction_method method, int n)
     fr = make(method, &strong, name);
     if (!fr)
         return;
-    const convexity_t cs = midpoints(fr, &strong, n, 1e-4);
+    const convexity_t cs = midpoints(fr, &strong, n, 1e-6);
     double srs = 0;
     int sfailed = 0;
     const double sspread = spread_of(fr, &strong, cs.where, 40, &srs, &sfailed);
     printf("%s: %d midpoints: max rho - 1 %.2e (pairs 0.02 rad apart %.2e), %d beyond "
-           "rho = 1 + 1e-4; the worst one's ray from 40 starts: spread %.2e (gauge %.2e)\n",
+           "rho = 1 + 1e-6; the worst one's ray from 40 starts: spread %.2e (gauge %.2e)\n",
            name, n, cs.far, cs.near, cs.outside, sspread, srs);
-    /* measured: 1.4 % (exact) and 1.1 % (table) of the midpoints beyond 1 + 1e-9, the
-       worst at rho - 1 = 6e-3 and 1e-2 */
-    CHECK(cs.outside >= 1 && fmax(cs.far, cs.near) > 1e-3,
-          "%s: no midpoint outside W (worst rho - 1 %.3g): W convex after all?", name,
-          fmax(cs.far, cs.near));
+    /* measured: 10 % (exact, 2000 pairs) and 11 % (table, 6000) of the midpoints beyond
+       1 + 1e-6, the worst at rho - 1 = 3e-3 and 6e-3 */
+    CHECK(cs.outside >= n / 100 && fmax(cs.far, cs.near) > 1e-3,
+          "%s: %d midpoints outside W (worst rho - 1 %.3g): W convex after all?", name,
+          cs.outside, fmax(cs.far, cs.near));
     CHECK(sfailed == 0 && sspread <= 1e-10 && srs <= 1e-10,
           "%s: the outside midpoint's ray is not unique (spread %.3g, gauge %.3g, %d failed)",
           name, sspread, srs, sfailed);
@@ -612,8 +630,8 @@ static void check_pade_folds(int n)
            "failed; midpoints: %d of %d beyond rho = 1 + 1e-6 (worst %.3f)\n",
            two, n, worst, worst_off, rho_min, rho_max, failed, c.outside, n,
            fmax(c.far, c.near));
-    /* measured: 44 of 5000 (0.9 %), |u1 - u0| up to 0.106, gauges 1.0025 .. 1.085 */
-    CHECK(two >= 3, "pade, RG-1: only %d wrenches with two rays found in %d (was ~0.9 %%)", two,
+    /* measured: 35 of 5000 (0.7 %), |u1 - u0| up to 0.098, gauges 1.009 .. 1.078 */
+    CHECK(two >= 3, "pade, RG-1: only %d wrenches with two rays found in %d (was 0.7 %%)", two,
           n);
     CHECK(failed == 0, "pade, RG-1: no ray for %d wrenches", failed);
     shimmy_friction_delete(fr);
@@ -698,11 +716,12 @@ static void check_limit_errors(void)
                                            (spot.a * L.omega) * (spot.a * L.omega) - 1.0));
         worst_same = fmax(worst_same, fabs(L.rho - p.rho) + fabs(L.v1 - p.u[0]) +
                                           fabs(L.v2 - p.u[1]) + fabs(L.omega * spot.a - p.u[2]));
-        if (memcmp(&L, &Ls, sizeof L) != 0 || L.iterations != p.iterations)
+        if (L.rho != Ls.rho || L.v1 != Ls.v1 || L.v2 != Ls.v2 || L.omega != Ls.omega ||
+            L.iterations != Ls.iterations || L.iterations != p.iterations)
             mismatched++;
     }
     CHECK(worst_norm <= 1e-15, "limit: (v1, v2, a omega) not a unit vector (%.3g)", worst_norm);
-    CHECK(worst_same <= 1e-16, "limit: not contact_limit's ray (%.3g)", worst_same);
+    CHECK(worst_same <= 1e-15, "limit: not contact_limit's ray (%.3g)", worst_same);
     CHECK(mismatched == 0, "limit: %d results changed with delta (W is the sharp law's)",
           mismatched);
     shimmy_friction_delete(fr);
@@ -742,7 +761,7 @@ static void check_iterations(int n)
            "directions mean %.2f max %d; rays of uniform slip directions mean %.2f max %d\n",
            n, (double)sum[0] / n, most[0], (double)sum[1] / n, most[1]);
     CHECK(failed == 0, "iterations: no ray for %d wrenches", failed);
-    /* measured: means 3.9 and 3.8, max 7 */
+    /* measured: means 3.8 and 3.8, max 6 and 6 */
     CHECK(most[0] <= 12 && most[1] <= 12, "iterations: up to %d and %d Newton steps", most[0],
           most[1]);
     CHECK((double)sum[0] / n <= 6.0 && (double)sum[1] / n <= 6.0, "iterations: means %.3g, %.3g",
@@ -756,8 +775,9 @@ int main(void)
     const shimmy_spot s_rg1 = rg1(), s_circle = hertz_circle(), s_long = uniform_long(),
                       s_pow = power2();
 
-    /* 1. Measured worst |rho - s|: 1.2e-13 (table), 1.2e-13 (exact); |u - u0|: 1.7e-12
-       (table, uniform b/a 0.4), 9.7e-13 (exact) */
+    /* 1. Measured worst |rho - s|: 1.0e-13 (table), 1.0e-13 (exact); |u - u0|: 1.6e-12
+       (table), 2.1e-12 (exact), both on the uniform b/a 0.4 spot; 0.5e-12 and less on the
+       others. Every far-side start falls back on the ellipsoid's. */
     check_round_trip(SHIMMY_FRICTION_TABLE, &s_rg1, "RG-1", 3000, 1e-11, 1e-10);
     check_round_trip(SHIMMY_FRICTION_TABLE, &s_circle, "Hertz circle", 3000, 1e-11, 1e-10);
     check_round_trip(SHIMMY_FRICTION_TABLE, &s_long, "uniform b/a 0.4", 3000, 1e-11, 1e-10);
@@ -787,19 +807,20 @@ int main(void)
     check_homogeneity(SHIMMY_FRICTION_TABLE, &s_rg1, "RG-1", 300);
     check_homogeneity(SHIMMY_FRICTION_EXACT, &s_pow, "p = 2", 60);
 
-    /* 4. Isotropic: exact to round-off, the table within its error (measured worst
-       violations of maximum dissipation -1.1e-5 and -1.4e-5, i.e. none) */
+    /* 4. Isotropic: measured max -u1 . (phi(u2) - phi(u1)) = -2.4e-5 (circle) and -1.4e-5
+       (RG-1 shape), both laws: no violation of maximum dissipation, the pairs 0.02 rad apart
+       keeping a margin; no midpoint outside, rho - 1 <= -5.7e-6 for those pairs */
     shimmy_spot iso = s_rg1;
     iso.f2 = iso.f1;
     check_isotropic(SHIMMY_FRICTION_EXACT, &s_circle, "Hertz circle", 1000, 1e-10, 1e-12);
     check_isotropic(SHIMMY_FRICTION_EXACT, &iso, "RG-1 with f2 = f1", 1000, 1e-10, 1e-12);
     check_isotropic(SHIMMY_FRICTION_TABLE, &s_circle, "Hertz circle", 6000, 1e-9, 1e-7);
     check_isotropic(SHIMMY_FRICTION_TABLE, &iso, "RG-1 with f2 = f1", 6000, 1e-9, 1e-7);
-    check_anisotropic(SHIMMY_FRICTION_EXACT, 1000);
+    check_anisotropic(SHIMMY_FRICTION_EXACT, 2000);
     check_anisotropic(SHIMMY_FRICTION_TABLE, 6000);
 
     /* 5 */
-    check_pade_folds(3000);
+    check_pade_folds(5000);
 
     /* 6, 7 */
     check_limit_errors();

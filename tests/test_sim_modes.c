@@ -95,7 +95,8 @@ static void test_steps_across_switches(void)
     CHECK(worst_resid <= 1e-6 * scale, "energy residual %.3g J of %.3g J", worst_resid, scale);
     CHECK(worst_jump <= 1e-7 * scale, "a switch moved the residual by %.3g J", worst_jump);
     CHECK(worst_drop <= 1e-9 * scale, "friction heat fell by %.3g J in a step", worst_drop);
-    CHECK(worst_slip <= 1e-12, "slip while stuck %.3g m/s", worst_slip);
+    /* the constraint holds far below what the integrator resolves in a velocity (atol) */
+    CHECK(worst_slip <= 1e-3 * cfg.run.atol, "slip while stuck %.3g m/s", worst_slip);
     CHECK(worst_rho < 1.0, "a stuck wrench outside W: rho %.17g", worst_rho);
     CHECK(spun && fabs(w_at_spinup) <= 2.0 * sim->sd.slip_eps,
           "spin-up ends where w reaches 0: w = %.3g m/s", w_at_spinup);
