@@ -94,8 +94,9 @@ int cmd_simulate(int argc, char **argv)
     shimmy_timeseries_free(&ts);
     char command[4096], title[700];
     cli_command_line(command, sizeof command, argc, argv, "shimmy");
-    snprintf(title, sizeof title, "Touchdown of %s, %s friction", config ? config : "RG-1",
-             shimmy_friction_method_name(cfg.contact.method));
+    snprintf(title, sizeof title, "Touchdown of %s, %s friction%s", config ? config : "RG-1",
+             shimmy_friction_method_name(cfg.contact.method),
+             cfg.contact.stick == SHIMMY_STICK_SETVALUED ? ", set-valued sticking" : "");
     if (!status)
         status = shimmy_write_summary_json(json, &sum, &cfg, command, &err);
     const int landing = cfg.contact.load == SHIMMY_LOAD_LANDING;

@@ -51,6 +51,33 @@ plot for [f in "0.4 0.5 0.6 0.7 0.8"] '$W/f'.f.'/timeseries.csv' using 1:6 with 
 unset multiplot
 EOF
 
+# sticking: the regularised law against the set-valued treatment (the section "Sticking")
+"$BIN" simulate --set contact.stick=setvalued --out "$W/sv" --no-plot >/dev/null
+"$BIN" simulate --set contact.stick=setvalued --set contact.method=exact --set run.rtol=1e-10 \
+    --set run.atol=1e-12 --out "$W/svref" --no-plot >/dev/null
+gnuplot <<EOF
+set datafile separator ','
+set key autotitle columnhead
+set terminal pngcairo size 1000,900 font ',10'
+set output '$IMG/touchdown_stick.png'
+set multiplot layout 3,1 title 'After spin-up: the regularised law (delta = 1e-4 m/s) and stick = setvalued (RG-1)'
+set grid
+set xrange [0.68:1.3]
+set ylabel 'y, mm'
+plot '$W/rg1/timeseries.csv' using 1:(\$3*1000) with lines lw 2 title 'regularised', \
+     '$W/sv/timeseries.csv' using 1:(\$3*1000) with lines title 'setvalued', \
+     '$W/svref/timeseries.csv' using 1:(\$3*1000) with lines dt 2 title 'setvalued, exact law, rtol 1e-10'
+set ylabel 'gamma, deg'
+plot '$W/rg1/timeseries.csv' using 1:(\$4*180/pi) with lines lw 2 title 'regularised', \
+     '$W/sv/timeseries.csv' using 1:(\$4*180/pi) with lines title 'setvalued', \
+     '$W/svref/timeseries.csv' using 1:(\$4*180/pi) with lines dt 2 title 'setvalued, exact law, rtol 1e-10'
+set ylabel 'M_z, N m'
+set xlabel 't, s'
+plot '$W/rg1/timeseries.csv' using 1:11 with lines lw 2 title 'regularised', \
+     '$W/sv/timeseries.csv' using 1:11 with lines title 'setvalued'
+unset multiplot
+EOF
+
 # the table of docs/touchdown.md
 /usr/bin/python3 - "$W" <<'EOF'
 import json, os, sys
@@ -59,7 +86,8 @@ keys = ["spinup_time", "max_abs_nx_after_spinup_g", "max_abs_ny_g", "t_max_ny", 
         "max_abs_gamma", "beat_period_y", "steps", "wall_seconds"]
 print("| case | " + " | ".join(keys) + " |")
 print("|" + "---|" * (len(keys) + 1))
-cases = [("RG-1 (table)", "rg1"), ("RG-1 exact law", "exact"), ("exact, delta = 1e-5", "exact5")]
+cases = [("RG-1 (table)", "rg1"), ("RG-1 exact law", "exact"), ("exact, delta = 1e-5", "exact5"),
+         ("RG-1 setvalued", "sv")]
 cases += [("h = %s" % h, "h%s" % h) for h in ["0", "2.5", "5", "7.5", "10", "12"]]
 cases += [("f1 = %s" % f, "f%s" % f) for f in ["0.4", "0.5", "0.6", "0.7", "0.8"]]
 for name, d in cases:
