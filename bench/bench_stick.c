@@ -7,7 +7,8 @@
  *  3. many touchdowns on all cores, one shared law;
  *  4. the SciPy peer of bench/peer/ (the same gear equations, the regularised ellipsoid law).
  *
- * usage: bench_stick [REPEATS]   (default 5; the median wall time is reported) */
+ * usage: bench_stick [REPEATS [PARTS]]   (REPEATS default 5, the median wall time is
+ * reported; PARTS the parts to run, default 1234) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -227,16 +228,8 @@ static void part_three(const shimmy_config *cfg)
         shimmy_error err;
         if (shimmy_simulate_friction(&base, &fr, &err))
             fail(&err);
-        double t0 = bench_now();
         int bad = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : bad)
-        for (int i = 0; i < n; i++) {
-            shimmy_config c = base;
-            c.contact.spot.f1 = 0.5 + 0.2 * i / n;
-            shimmy_summary si;
-            bad += shimmy_simulate_prepared(&c, fr, NULL, &si, NULL) != 0;
-        }
-        double dt = bench_now() - t0;
+        double dt = bench_throughput(&base, fr, n, &bad);
         per_min[m] = 60.0 * n / dt;
         printf("%-12s %.2f s: %.2f ms each, %.0f per minute%s\n", m ? "setvalued" : "regularised",
                dt, 1e3 * dt / n, per_min[m], bad ? " (FAILURES)" : "");
@@ -256,10 +249,16 @@ int main(int argc, char **argv)
     shimmy_error err;
     if (shimmy_config_rg1(&cfg, &err))
         fail(&err);
+    const char *parts = argc > 2 ? argv[2] : "1234";
     double reg_ms = 0, sv_ms = 0;
-    part_one(&cfg, reps, &reg_ms, &sv_ms);
-    part_two(&cfg);
-    part_three(&cfg);
+    if (strchr(parts, '1') || strchr(parts, '4'))
+        part_one(&cfg, reps, &reg_ms, &sv_ms);
+    if (strchr(parts, '2'))
+        part_two(&cfg);
+    if (strchr(parts, '3'))
+        part_three(&cfg);
+    if (!strchr(parts, '4'))
+        return 0;
     char dir[1024];
     bench_dir_of(__FILE__, dir, sizeof dir);
     shimmy_summary ps;

@@ -123,17 +123,8 @@ int main(int argc, char **argv)
                s.friction_evaluations, wdq, which);
 
         /* throughput: many touchdowns on every core, one shared law */
-        int n = 100 * omp_get_max_threads();
-        double t0 = bench_now();
-        int bad = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : bad)
-        for (int i = 0; i < n; i++) {
-            shimmy_config c = cfg;
-            c.contact.spot.f1 = 0.5 + 0.2 * i / n;
-            shimmy_summary si;
-            bad += shimmy_simulate_prepared(&c, fr, NULL, &si, NULL) != 0;
-        }
-        double dt = bench_now() - t0;
+        int n = 100 * omp_get_max_threads(), bad = 0;
+        double dt = bench_throughput(&cfg, fr, n, &bad);
         printf("throughput: %d touchdowns (f1 0.5..0.7) on %d threads in %.2f s: %.1f ms each, "
                "%.0f per minute%s\n",
                n, omp_get_max_threads(), dt, 1e3 * dt / n, 60.0 * n / dt, bad ? " (FAILURES)" : "");

@@ -77,6 +77,26 @@ static inline int bench_run_peer(const char *bench_dir, const shimmy_config *cfg
     return 0;
 }
 
+/* Seconds for n touchdowns of base with f1 spread over 0.5..0.7, in parallel on every thread
+ * (OpenMP), sharing the prepared law fr; *bad gets the failures. */
+static inline double bench_throughput(const shimmy_config *base, const shimmy_friction *fr,
+                                      int n, int *bad)
+{
+    double t0 = bench_now();
+    int failed = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) reduction(+ : failed)
+#endif
+    for (int i = 0; i < n; i++) {
+        shimmy_config c = *base;
+        c.contact.spot.f1 = 0.5 + 0.2 * i / n;
+        shimmy_summary si;
+        failed += shimmy_simulate_prepared(&c, fr, NULL, &si, NULL) != 0;
+    }
+    *bad = failed;
+    return bench_now() - t0;
+}
+
 /* The directory of a source file's path (for bench_run_peer: __FILE__). */
 static inline void bench_dir_of(const char *file, char *dir, size_t size)
 {
