@@ -67,3 +67,24 @@ def test_bad_input_is_refused():
         spot.limit(100.0, 0.0, 0.0, method="fast")
     with pytest.raises(TypeError):
         spot.limit(None, 0.0, 0.0)
+
+
+def test_setvalued_touchdown_and_simulation():
+    """stick = setvalued through the package: the summary counts the stick phases, the
+    Simulation tells its mode, both agree with each other to the bit, and the regularised
+    default has none."""
+    res = ps.simulate(contact_stick="setvalued", run_t_end=1.0)
+    assert res.summary["stick_phases"] >= 3 and 0 < res.summary["stick_time"] < 0.3
+    assert res.summary["energy_error"] < 1e-6
+    reg = ps.simulate(run_t_end=1.0)
+    assert reg.summary["stick_phases"] == 0 and reg.summary["stick_time"] == 0
+    sim = ps.Simulation(ps.Model(contact_stick="setvalued", run_t_end=1.0))
+    seen = set()
+    while sim.t < 1.0:
+        sim.step(1.0)
+        seen.add(sim.sticks)
+    assert seen == {False, True}
+    phases, stuck = sim.stick_phases
+    assert phases == res.summary["stick_phases"] and stuck > 0
+    with pytest.raises(ps.ShimmyError, match="setvalued"):
+        sim.rates()
