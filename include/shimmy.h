@@ -215,7 +215,7 @@ double shimmy_table_eval(const shimmy_table *table, double x);
 
 typedef enum {
     SHIMMY_LOAD_CONSTANT = 0, /* N = normal_load (the paper) */
-    SHIMMY_LOAD_RAMP = 1,     /* N rises linearly from load_initial to normal_load over load_rise_time */
+    SHIMMY_LOAD_RAMP = 1,     /* N goes linearly from load_initial to normal_load over load_rise_time */
     SHIMMY_LOAD_TABLE = 2,    /* N(t) from load_table */
     SHIMMY_LOAD_LANDING = 3   /* N(t) from the tyre of the landing impact ([landing], [strut],
                                  [tyre_vertical]; docs/landing.md) */

@@ -126,6 +126,9 @@ int sim_jacobian_dense(sim_data *sd, double t, const double *s, double J[NSIM_MA
 
 /* ---- sim_stick.c: the set-valued treatment's stick phases ---- */
 
+/* While stuck, a drift of the slip is pulled back to zero at this rate, 1/s. */
+#define SIM_STICK_DRIFT_RATE 100.0
+
 /* Accelerations and wrench (into sl->F1, F2, Mz; sl's N and My given) of the stuck spot at
  * kinematics k with the rolling radius changing at Rdot; -1 if M or G is singular. */
 int sim_stick_accelerations(const gear_model *g, const gear_kinematics *k, const double *s,
@@ -290,8 +293,9 @@ int roots_init(shimmy_sim *sim);
 /* ---- sim_modes.c ---- */
 
 /* Switches closer than SIM_CHATTER_GAP s to the one before, SIM_CHATTER_MAX times in a row,
- * are chattering: the run stops with an error rather than switch on for ever. */
-#define SIM_CHATTER_GAP 1e-9
+ * are chattering: the run stops with an error rather than switch on for ever (a wrong decision
+ * brings a seeded slip back to eps in ~1e-8 s; RG-1's shortest phase lasts 1.3e-6 s). */
+#define SIM_CHATTER_GAP 1e-6
 #define SIM_CHATTER_MAX 64
 
 /* Steps between Jacobians of the slip phases of stick = setvalued; CVODE's defaults (SUNDIALS

@@ -6,7 +6,7 @@
  * virtual work uses, so the constraint does no work). With a0 = M^-1 (Q_My - h - D qd - K q)
  * the free accelerations and B = M^-1 J^T, lambda solves G lambda = -(J a0 + Jdot qd + k v),
  * G = J B (Delassus, positive definite); the last term pulls a drift of the slip back to zero
- * at the rate k = STICK_DRIFT_RATE. Stick lasts while lambda lies inside the limit surface W
+ * at the rate k = SIM_STICK_DRIFT_RATE. Stick lasts while lambda lies inside the limit surface W
  * (contact_limit.c); slip starts on its boundary, in the direction of the ray of lambda. */
 #include <math.h>
 #include <string.h>
@@ -16,8 +16,6 @@
 #include "spot_laws.h"
 
 enum { X = SHIMMY_X, Y = SHIMMY_Y, G = SHIMMY_GAMMA, B = SHIMMY_BETA, NQ = SHIMMY_NQ };
-
-#define STICK_DRIFT_RATE 100.0 /* 1/s */
 
 /* Rows of (v1, v2, omega) in qd at the kinematics k. */
 static void constraint_rows(const gear_model *g, const gear_kinematics *k, double J[3][NQ])
@@ -106,7 +104,7 @@ int sim_stick_accelerations(const gear_model *g, const gear_kinematics *k, const
         double ja = 0.0;
         for (int n = 0; n < NQ; n++)
             ja += J[i][n] * a0[n];
-        lam[i] = -(ja + jdot[i] + STICK_DRIFT_RATE * v[i]);
+        lam[i] = -(ja + jdot[i] + SIM_STICK_DRIFT_RATE * v[i]);
     }
     if (solve3(Gm, lam) != 0)
         return -1;
