@@ -294,7 +294,7 @@ int roots_init(shimmy_sim *sim);
 
 /* Switches closer than SIM_CHATTER_GAP s to the one before, SIM_CHATTER_MAX times in a row,
  * are chattering: the run stops with an error rather than switch on for ever (a wrong decision
- * brings a seeded slip back to eps in ~1e-8 s; RG-1's shortest phase lasts 1.3e-6 s). */
+ * brings a seeded slip back to eps in ~1e-8 s; RG-1's shortest phase lasts 1.8e-6 s). */
 #define SIM_CHATTER_GAP 1e-6
 #define SIM_CHATTER_MAX 64
 

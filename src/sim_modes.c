@@ -1,6 +1,6 @@
 /* The switches of a simulation at its roots (simulation.c's integrator): the spin-up, the
  * tyre leaving or touching the runway, the strut bottoming, and with stick = setvalued the
- * switches between stick and slip (docs/model.md §2, "Sticking"): a slip that has fallen to
+ * switches between stick and slip (docs/model.md §2.9): a slip that has fallen to
  * eps sticks if the wrench that holds the spot lies inside the limit surface W, else it
  * reverses along the wrench's ray; a stick whose wrench reaches the boundary of W slips along
  * its ray. Each switch restarts the integrator where it stands (CVodeReInit). */
@@ -24,7 +24,7 @@ int sim_solver_failure(const shimmy_sim *sim, int flag, shimmy_error *err)
                                 "at t = %.9g s the spot sticks but the wrench that holds it has "
                                 "no ray through the limit surface (the inverse map did not "
                                 "converge): expected a spot whose law maps the sphere of slip "
-                                "directions one to one (docs/contact.md)",
+                                "directions one to one (docs/contact.md §8)",
                                 sim->now.t);
     char *name = CVodeGetReturnFlagName(flag), vertical[200] = "";
     if (sim->sd.landing)
@@ -180,7 +180,7 @@ int sim_settle_mode(shimmy_sim *sim, shimmy_error *err)
 int sim_jacobian_frequency(shimmy_sim *sim)
 {
     /* the unregularised law's stiffness moves with the spin (~ f N / (a |omega|)): a Jacobian
-     * older than two steps costs Newton failures and glitches (docs/touchdown.md, measured);
+     * older than two steps costs Newton failures and glitches (docs/model.md §7.2, measured);
      * the stuck gear's stays put, and CVODE's default serves */
     if (!sim->sd.setvalued)
         return 0;

@@ -1,4 +1,4 @@
-/* Stick phases of the set-valued treatment of sticking (docs/model.md §2, "Sticking").
+/* Stick phases of the set-valued treatment of sticking (docs/model.md §2.9).
  *
  * While the spot sticks, v1 = v2 = omega = 0: three constraints on qd, v = J qd + v_V, with the
  * rows J of the contact kinematics (gear.c); the friction wrench lambda = (F1, F2, Mz) is

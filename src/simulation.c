@@ -69,7 +69,6 @@ static int integrator_options(shimmy_sim *sim)
     int flag = CVodeInit(mem, sim_cvode_rhs, sim->now.t, sim->y);
     if (!flag)
         flag = CVodeSVtolerances(mem, run->rtol, sim->abstol);
-
     if (!flag)
         flag = CVodeSetUserData(mem, &sim->sd);
     if (!flag)
