@@ -56,6 +56,7 @@ typedef struct {
                                a replay repeats every call) */
     double limit_u[3];
     double bound_emin, bound_c; /* the inner bound of W (sim_limit_bound_init) */
+    shimmy_spot bound_spot;     /* the spot it was made for */
     double spin_shift;      /* CVODE's state holds betad - spin_shift (V/R; 0 in tests) */
     long n_friction, n_jac; /* friction evaluations, Jacobian evaluations of the integrator */
     int last_valid;         /* last friction evaluation, reused by the Jacobian */

@@ -31,12 +31,23 @@ static double ellipsoid_gauge(const sim_data *sd, const shimmy_spot *spot, const
     return sqrt(pow(l[0] / spot->f1, 2) + pow(l[1] / spot->f2, 2) + pow(l[2] / sd->bound_c, 2));
 }
 
+/* The spot's dimensionless shape, all the bound depends on, is the one it was made for. */
+static int same_shape(const shimmy_spot *a, const shimmy_spot *b)
+{
+    return a->a == b->a && a->b == b->b && a->f1 == b->f1 && a->f2 == b->f2 && a->h == b->h &&
+           a->exponent == b->exponent && a->pressure == b->pressure;
+}
+
 void sim_limit_bound_init(sim_data *sd)
 {
-    sd->bound_emin = 0.0;
-    if (!sd->setvalued || sd->spot_varies || sd->landing || !(sd->spot.N > 0.0))
+    if (!sd->setvalued || sd->spot_varies || sd->landing || !(sd->spot.N > 0.0)) {
+        sd->bound_emin = 0.0;
         return;
+    }
     const shimmy_spot *spot = &sd->spot;
+    if (sd->bound_emin > 0.0 && same_shape(spot, &sd->bound_spot))
+        return; /* a restart with the same spot (an input of speed, say): the same bound */
+    sd->bound_spot = *spot;
     double phi[3], e_min = INFINITY;
     const double spin[3] = {0.0, 0.0, 1.0};
     contact_limit_phi(sd->friction, spot, spin, phi);
