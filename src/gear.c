@@ -29,19 +29,19 @@ void gear_resolve_damping(shimmy_gear *g)
     if (!isnan(g->zeta_g) && Jg > 0) g->kdg = 2 * g->zeta_g * sqrt(g->cg * Jg);
 }
 
-/* Cholesky factor L of a symmetric 4x4 M (row-major); 0, or the order of the first leading
- * minor that is not positive. */
-static int cholesky4(const double M[NQ * NQ], double L[NQ][NQ])
+/* Cholesky factor L of a symmetric n x n M (row-major, n <= 4); 0, or the order of the first
+ * leading minor that is not positive. */
+static int cholesky(int n, const double *M, double L[NQ][NQ])
 {
-    for (int j = 0; j < NQ; j++) {
-        double d = M[j * NQ + j];
+    for (int j = 0; j < n; j++) {
+        double d = M[j * n + j];
         for (int k = 0; k < j; k++)
             d -= L[j][k] * L[j][k];
         if (!(d > 0.0))
             return j + 1;
         L[j][j] = sqrt(d);
-        for (int i = j + 1; i < NQ; i++) {
-            double s = M[i * NQ + j];
+        for (int i = j + 1; i < n; i++) {
+            double s = M[i * n + j];
             for (int k = 0; k < j; k++)
                 s -= L[i][k] * L[j][k];
             L[i][j] = s / L[j][j];
@@ -81,7 +81,7 @@ int gear_model_init(gear_model *g, const shimmy_gear *gear, shimmy_error *err)
     gear_constants(g, gear);
     double q0[NQ] = {0, 0, 0, 0}, M[NQ * NQ], L[NQ][NQ];
     gear_mass(g, q0, M);
-    int minor = gear->l > 0 ? cholesky4(M, L) : 1;
+    int minor = gear->l > 0 ? cholesky(NQ, M, L) : 1;
     if (minor)
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "[gear] the mass matrix is not positive definite (leading minor "
@@ -179,24 +179,29 @@ void gear_generalized_forces(const gear_model *g, const gear_load *load, double 
     Q[B] = -g->R * load->Fx + load->My;
 }
 
-int gear_solve4(const double M[NQ * NQ], double b[NQ])
+int gear_solve_spd(int n, const double *M, double *b)
 {
     double L[NQ][NQ];
-    if (cholesky4(M, L))
+    if (n < 1 || n > NQ || cholesky(n, M, L))
         return -1;
-    for (int i = 0; i < NQ; i++) {
+    for (int i = 0; i < n; i++) {
         double s = b[i];
         for (int k = 0; k < i; k++)
             s -= L[i][k] * b[k];
         b[i] = s / L[i][i];
     }
-    for (int i = NQ - 1; i >= 0; i--) {
+    for (int i = n - 1; i >= 0; i--) {
         double s = b[i];
-        for (int k = i + 1; k < NQ; k++)
+        for (int k = i + 1; k < n; k++)
             s -= L[k][i] * b[k];
         b[i] = s / L[i][i];
     }
     return 0;
+}
+
+int gear_solve4(const double M[NQ * NQ], double b[NQ])
+{
+    return gear_solve_spd(NQ, M, b);
 }
 
 /* M(gamma) has zeros at (x, y) and (x, beta): eliminate x through row x and beta through row

@@ -85,4 +85,7 @@ int gear_solve_mass(const gear_model *g, double gamma, double b[SHIMMY_NQ]);
 /* Solve M x = b in place for a symmetric positive definite 4x4 M (row-major). -1 if not SPD. */
 int gear_solve4(const double M[SHIMMY_NQ * SHIMMY_NQ], double b[SHIMMY_NQ]);
 
+/* The same for any n <= 4 (the stuck contact's 3 x 3 Delassus matrix too). */
+int gear_solve_spd(int n, const double *M, double *b);
+
 #endif

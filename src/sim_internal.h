@@ -24,6 +24,12 @@ enum { SIM_E_AIRCRAFT = 8, SIM_E_FRICTION = 9, SIM_E_DAMPING = 10 };
 enum { SIM_DELTA = 11, SIM_STROKE = 12, SIM_DELTA_DOT = 13, SIM_STROKE_DOT = 14,
        SIM_E_STRUT = 15, SIM_E_TYRE = 16, NSIM_MAX = 17 };
 
+/* State i is one of the energy integrals (they feed nothing back into the equations). */
+static inline int sim_is_energy(int i)
+{
+    return (i >= SIM_E_AIRCRAFT && i < NSIM_STATE) || i >= SIM_E_STRUT;
+}
+
 /* Spin-up ends when the slip w first falls to max(delta, SIM_SPINUP_SLIP_RATIO V). */
 #define SIM_SPINUP_SLIP_RATIO 1e-3
 /* With stick = setvalued a slip ends (the spot sticks, or the slip turns) when its speed

@@ -115,18 +115,30 @@ static int start_slip(shimmy_sim *sim, const double u[3], shimmy_error *err)
     return rc ? rc : count_switch(sim, err);
 }
 
+/* The ray through W of the wrench that would hold the state now stuck: *inside is 1 if the
+ * wrench lies inside W, u the slip direction on its ray. */
+static int stuck_ray(shimmy_sim *sim, int *inside, double u[3], shimmy_error *err)
+{
+    double w[3], rho;
+    int rc = sim_stick_limit(&sim->sd, sim->now.t, sim->now.s, w, &rho, u);
+    if (rc < 0) {
+        sim->sd.limit_failed = 1;
+        return sim_solver_failure(sim, CV_RTFUNC_FAIL, err);
+    }
+    *inside = rc == 0 && rho < 1.0; /* a spot without load (rc 1) carries nothing */
+    return SHIMMY_OK;
+}
+
 /* The slip has fallen to eps: the spot sticks if the wrench that holds it lies inside W,
  * else the slip goes on along the wrench's ray (it reverses through zero). */
 static int slip_ends(shimmy_sim *sim, shimmy_error *err)
 {
     sim_point *p = &sim->now;
-    double w[3], rho, u[3];
-    int rc = sim_stick_limit(&sim->sd, p->t, p->s, w, &rho, u);
-    if (rc < 0) {
-        sim->sd.limit_failed = 1;
-        return sim_solver_failure(sim, CV_RTFUNC_FAIL, err);
-    }
-    if (rc > 0 || !(rho < 1.0))
+    double u[3];
+    int inside, rc = stuck_ray(sim, &inside, u, err);
+    if (rc)
+        return rc;
+    if (!inside)
         return start_slip(sim, u, err);
     const double zero[3] = {0.0, 0.0, 0.0};
     if ((rc = move_slip(sim, zero, err)) != 0)
@@ -144,13 +156,9 @@ static int slip_ends(shimmy_sim *sim, shimmy_error *err)
 /* The wrench of the stuck spot has reached the boundary of W: slip starts on its ray. */
 static int stick_ends(shimmy_sim *sim, shimmy_error *err)
 {
-    double w[3], rho, u[3];
-    int rc = sim_stick_limit(&sim->sd, sim->now.t, sim->now.s, w, &rho, u);
-    if (rc < 0) {
-        sim->sd.limit_failed = 1;
-        return sim_solver_failure(sim, CV_RTFUNC_FAIL, err);
-    }
-    return start_slip(sim, u, err);
+    double u[3];
+    int inside, rc = stuck_ray(sim, &inside, u, err);
+    return rc ? rc : start_slip(sim, u, err);
 }
 
 /* Before an integrator starts: a stick that inputs have broken (the speed moved the slip, the
@@ -161,18 +169,14 @@ int sim_settle_mode(shimmy_sim *sim, shimmy_error *err)
     sim->sd.stick = 0;
     double speed = sim_slip_speed(&sim->sd, p->t, p->s);
     if (p->stick) {
-        double w[3], rho, u[3];
         if (speed > sim->sd.slip_eps) {
             p->stick = 0;
             p->stick_time += p->t - p->t_stuck;
             return SHIMMY_OK;
         }
-        int rc = sim_stick_limit(&sim->sd, p->t, p->s, w, &rho, u);
-        if (rc < 0) {
-            sim->sd.limit_failed = 1;
-            return sim_solver_failure(sim, CV_RTFUNC_FAIL, err);
-        }
-        return rc > 0 || !(rho < 1.0) ? start_slip(sim, u, err) : SHIMMY_OK;
+        double u[3];
+        int inside, rc = stuck_ray(sim, &inside, u, err);
+        return rc || inside ? rc : start_slip(sim, u, err);
     }
     return speed <= sim->sd.slip_eps ? slip_ends(sim, err) : SHIMMY_OK;
 }

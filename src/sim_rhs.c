@@ -121,39 +121,39 @@ int sim_eval_spot(const sim_data *sd, int stick, const shimmy_spot *spot, const 
                   sim_loads *l, shimmy_contact_load *sl, double qdd[NQ])
 {
     const double *q = s, *qd = s + NQ;
-    double Q[NQ];
     gear_model tmp;
     const gear_model *g = sim_gear_at(sd, s, &tmp);
     l->R = g->R;
     gear_contact_kinematics(g, sd->V, q, qd, &l->k);
+    int rc;
     if (stick) { /* N and My of the spot, the wrench of the constraint */
         shimmy_friction_eval(sd->friction, spot, 0.0, 0.0, 0.0, sl);
         double Rdot = sd->landing && s[SIM_DELTA] > 0 ? -sd->lm.rfac * s[SIM_DELTA_DOT] : 0.0;
-        int rc = sim_stick_accelerations(g, &l->k, s, Rdot, sl, qdd);
+        rc = sim_stick_accelerations(g, &l->k, s, Rdot, sl, qdd);
         gear_load_from_spot(&l->k, sl, &l->load);
-        if (sd->landing)
-            landing_forces_at(&sd->lm, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
-                              s[SIM_STROKE_DOT], hypot(l->load.Fx, l->load.Fy), &l->v);
-        return rc;
-    }
-    shimmy_friction_eval(sd->friction, spot, l->k.v1, l->k.v2, l->k.omega, sl);
-    if (sd->setvalued) { /* inside the ball |slip| < eps, where a slip ends, the law goes
-                            linearly to 0: an integrator's trial step across it sees no jump */
-        const double aw = spot->a * l->k.omega;
-        const double speed = sqrt(l->k.v1 * l->k.v1 + l->k.v2 * l->k.v2 + aw * aw);
-        if (speed < sd->slip_eps) {
-            const double f = speed / sd->slip_eps;
-            sl->F1 *= f;
-            sl->F2 *= f;
-            sl->Mz *= f;
+    } else {
+        shimmy_friction_eval(sd->friction, spot, l->k.v1, l->k.v2, l->k.omega, sl);
+        if (sd->setvalued) { /* inside the ball |slip| < eps, where a slip ends, the law goes
+                                linearly to 0: an integrator's trial step across it sees no
+                                jump */
+            const double aw = spot->a * l->k.omega;
+            const double speed = sqrt(l->k.v1 * l->k.v1 + l->k.v2 * l->k.v2 + aw * aw);
+            if (speed < sd->slip_eps) {
+                const double f = speed / sd->slip_eps;
+                sl->F1 *= f;
+                sl->F2 *= f;
+                sl->Mz *= f;
+            }
         }
+        double Q[NQ];
+        gear_load_from_spot(&l->k, sl, &l->load);
+        gear_generalized_forces(g, &l->load, Q);
+        rc = gear_accelerations(g, q, qd, Q, qdd);
     }
-    gear_load_from_spot(&l->k, sl, &l->load);
-    gear_generalized_forces(g, &l->load, Q);
     if (sd->landing)
         landing_forces_at(&sd->lm, s[SIM_DELTA], s[SIM_STROKE], s[SIM_DELTA_DOT],
                           s[SIM_STROKE_DOT], hypot(l->load.Fx, l->load.Fy), &l->v);
-    return gear_accelerations(g, q, qd, Q, qdd);
+    return rc;
 }
 
 int sim_eval(sim_data *sd, double t, const double *s, sim_loads *l, double qdd[NQ])
@@ -300,9 +300,9 @@ static int jacobian_point(sim_data *sd, double t, const double *s, sim_loads *l,
     return gear_accelerations(g, q, qd, Q, qdd);
 }
 
-/* Columns of the contact loads' generalised forces in (gamma, xd, yd, gd, bd). */
-/* The contact loads' columns; with energy_rows also the rows of the aircraft's work and the
- * friction dissipation (their rates -V Fx and -(F.vc + Mz omega + My betad)). */
+/* Columns of the contact loads' generalised forces in (gamma, xd, yd, gd, bd); with
+ * energy_rows also the rows of the aircraft's work, the friction dissipation (their rates
+ * -V Fx and -(F.vc + Mz omega + My betad)) and the damping dissipation. */
 static void contact_columns(const gear_model *g, const gear_kinematics *k, const gear_load *load,
                             double JL[3][3], double V, const double *qd, int energy_rows,
                             double J[NSIM_MAX][NSIM_MAX])
@@ -419,7 +419,7 @@ static int stick_jacobian(sim_data *sd, double t, const double *s, double J[NSIM
     if (sim_rates(sd, t, s, f0) != 0)
         return 1;
     for (int j = 0; j < sd->n; j++) {
-        int energy = (j >= 2 * NQ && j < NSIM_STATE) || j >= SIM_E_STRUT;
+        int energy = sim_is_energy(j);
         for (int i = 0; i < sd->n; i++)
             J[i][j] = 0.0;
         if (energy)

@@ -8,12 +8,9 @@
  * G = J B (Delassus, positive definite); the last term pulls a drift of the slip back to zero
  * at the rate k = SIM_STICK_DRIFT_RATE. Stick lasts while lambda lies inside the limit surface W
  * (contact_limit.c); slip starts on its boundary, in the direction of the ray of lambda. */
-#include <math.h>
 #include <string.h>
 
-#include "contact_internal.h"
 #include "sim_internal.h"
-#include "spot_laws.h"
 
 enum { X = SHIMMY_X, Y = SHIMMY_Y, G = SHIMMY_GAMMA, B = SHIMMY_BETA, NQ = SHIMMY_NQ };
 
@@ -28,38 +25,6 @@ static void constraint_rows(const gear_model *g, const gear_kinematics *k, doubl
         J[2][j] = 0.0;
     }
     J[2][G] = g->cos_a;
-}
-
-/* Solve the symmetric positive definite 3 x 3 system A x = b in place (Cholesky); -1 if A
- * is not positive definite. */
-static int solve3(double A[3][3], double b[3])
-{
-    double L[3][3] = {{0}};
-    for (int j = 0; j < 3; j++) {
-        double d = A[j][j];
-        for (int k = 0; k < j; k++)
-            d -= L[j][k] * L[j][k];
-        if (!(d > 0.0))
-            return -1;
-        L[j][j] = sqrt(d);
-        for (int i = j + 1; i < 3; i++) {
-            double s = A[i][j];
-            for (int k = 0; k < j; k++)
-                s -= L[i][k] * L[j][k];
-            L[i][j] = s / L[j][j];
-        }
-    }
-    for (int i = 0; i < 3; i++) {
-        for (int k = 0; k < i; k++)
-            b[i] -= L[i][k] * b[k];
-        b[i] /= L[i][i];
-    }
-    for (int i = 2; i >= 0; i--) {
-        for (int k = i + 1; k < 3; k++)
-            b[i] -= L[k][i] * b[k];
-        b[i] /= L[i][i];
-    }
-    return 0;
 }
 
 /* B = M^-1 J^T (columns) and G = J B. */
@@ -106,7 +71,7 @@ int sim_stick_accelerations(const gear_model *g, const gear_kinematics *k, const
             ja += J[i][n] * a0[n];
         lam[i] = -(ja + jdot[i] + SIM_STICK_DRIFT_RATE * v[i]);
     }
-    if (solve3(Gm, lam) != 0)
+    if (gear_solve_spd(3, &Gm[0][0], lam) != 0)
         return -1;
     for (int n = 0; n < NQ; n++)
         qdd[n] = a0[n] + Bm[0][n] * lam[0] + Bm[1][n] * lam[1] + Bm[2][n] * lam[2];
@@ -124,7 +89,7 @@ int sim_change_slip(const gear_model *g, const gear_kinematics *k, double gamma,
     if (delassus(g, gamma, J, Bm, Gm) != 0)
         return -1;
     double d[3] = {target[0] - k->v1, target[1] - k->v2, target[2] - k->omega};
-    if (solve3(Gm, d) != 0)
+    if (gear_solve_spd(3, &Gm[0][0], d) != 0)
         return -1;
     /* the impulse J^T d changes qd by B d: the least kinetic energy that sets the slip */
     for (int n = 0; n < NQ; n++)

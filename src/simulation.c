@@ -130,7 +130,7 @@ int integrator_start(shimmy_sim *sim, shimmy_error *err)
         e_ref = fmax(e_ref, 0.5 * sim->sd.lm.M * pow(sim->sd.lm.v_sink, 2));
     double *at = N_VGetArrayPointer(sim->abstol);
     for (int i = 0; i < n; i++) {
-        int energy = (i >= 2 * NQ && i < NSIM_STATE) || i >= SIM_E_STRUT;
+        int energy = sim_is_energy(i);
         at[i] = energy ? cfg->run.rtol * e_ref : cfg->run.atol;
     }
     int flag = integrator_options(sim);

@@ -435,18 +435,22 @@ static void block_force_case(const spot_case *sc, double th, block_errors *worst
     shimmy_friction_delete(law);
 }
 
+/* The blocks' spots: the circles (their pure-torque limit is in closed form) first. */
+static const spot_case block_cases[] = {
+    {"hertz circle, exact", "hertz", 0.08, 0.08, 0.6, 0.6, "exact"},
+    {"hertz circle, table", "hertz", 0.08, 0.08, 0.6, 0.6, "table"},
+    {"uniform circle, exact", "uniform", 0.08, 0.08, 0.6, 0.6, "exact"},
+    {"uniform circle, table", "uniform", 0.08, 0.08, 0.6, 0.6, "table"},
+    {"hertz ellipse, exact", "hertz", 0.08, 0.05, 0.7, 0.4, "exact"},
+    {"hertz ellipse, table", "hertz", 0.08, 0.05, 0.7, 0.4, "table"},
+};
+enum { BLOCK_CIRCLES = 4, BLOCK_CASES = (int)(sizeof block_cases / sizeof block_cases[0]) };
+
 static void test_block_force(void)
 {
-    const spot_case cases[] = {
-        {"hertz circle, exact", "hertz", 0.08, 0.08, 0.6, 0.6, "exact"},
-        {"hertz circle, table", "hertz", 0.08, 0.08, 0.6, 0.6, "table"},
-        {"uniform circle, exact", "uniform", 0.08, 0.08, 0.6, 0.6, "exact"},
-        {"uniform circle, table", "uniform", 0.08, 0.08, 0.6, 0.6, "table"},
-        {"hertz ellipse, exact", "hertz", 0.08, 0.05, 0.7, 0.4, "exact"},
-        {"hertz ellipse, table", "hertz", 0.08, 0.05, 0.7, 0.4, "table"},
-    };
+    const spot_case *cases = block_cases;
     block_errors worst = {0};
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+    for (size_t i = 0; i < (size_t)BLOCK_CASES; i++)
         for (int k = 0; k < 2; k++) /* a quadrant's force and one of another quadrant */
             block_force_case(&cases[i], (k ? -125.0 : 35.0) * PI / 180.0, &worst);
     printf("(a) block pushed by a force: worst |t_switch - t*| %.3g s, |rho - closed| %.3g, "
@@ -745,18 +749,13 @@ static void block_torque_case(const spot_case *sc, const ramp *r, double Nstar, 
 
 static void test_block_torque(void)
 {
-    const spot_case cases[] = {
-        {"hertz circle, exact", "hertz", 0.08, 0.08, 0.6, 0.6, "exact"},
-        {"hertz circle, table", "hertz", 0.08, 0.08, 0.6, 0.6, "table"},
-        {"uniform circle, exact", "uniform", 0.08, 0.08, 0.6, 0.6, "exact"},
-        {"uniform circle, table", "uniform", 0.08, 0.08, 0.6, 0.6, "table"},
-    };
+    const spot_case *cases = block_cases; /* the circles */
     /* slow: the ramp ends within a period of the torsion (2 pi sqrt(J_z / c_g) = 66 ms) after
      * t*, so the spin never turns before N is constant; it stops inside W. Fast: N falls to
      * 2000 N, the spin overshoots out of W and reverses, then sticks. */
     const ramp slow = {12000.0, 6000.0, 0.1, 0.2}, fast = {12000.0, 2000.0, 0.02, 0.25};
     spin_errors worst = {0};
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    for (size_t i = 0; i < (size_t)BLOCK_CIRCLES; i++) {
         block_torque_case(&cases[i], &slow, 9000.0, i % 2 ? -1.0 : 1.0, 2, &worst);
         block_torque_case(&cases[i], &fast, 9000.0, i % 2 ? 1.0 : -1.0, 3, &worst);
     }
@@ -1241,14 +1240,11 @@ static void wheel_case(const spot_case *sc, double *worst_x, double *worst_t, in
 
 static void test_rolling_wheel(void)
 {
-    const spot_case cases[] = {
-        {"hertz circle, exact", "hertz", 0.08, 0.08, 0.6, 0.6, "exact"},
-        {"hertz ellipse, table", "hertz", 0.08, 0.05, 0.7, 0.4, "table"},
-    };
+    const spot_case *cases[] = {&block_cases[0], &block_cases[BLOCK_CASES - 1]};
     double worst_x = 0.0, worst_t = 0.0;
     int n = 0;
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
-        wheel_case(&cases[i], &worst_x, &worst_t, &n);
+        wheel_case(cases[i], &worst_x, &worst_t, &n);
     printf("(f) rolling wheel, constant load: %d steps against the closed form, worst |x - x_cf| "
            "%.3g of the amplitude, switch times %.3g s\n", n, worst_x, worst_t);
 }
