@@ -78,7 +78,9 @@ endif()
 set(SHIMMY_FMU_DEFINITIONS
     SHIMMY_FMU_BINARY_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/shimmy/fmi2/shimmy_fmi2.so"
     SHIMMY_FMU_BINARY_FROM_BIN="../${CMAKE_INSTALL_LIBDIR}/shimmy/fmi2/shimmy_fmi2.so")
-target_compile_definitions(shimmy_objects PRIVATE ${SHIMMY_FMU_DEFINITIONS})
+target_compile_definitions(shimmy_objects PRIVATE ${SHIMMY_FMU_DEFINITIONS}
+    SHIMMY_AUTO_PROGRAM_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/shimmy/shimmy-auto"
+    SHIMMY_AUTO_PROGRAM_FROM_BIN="../${CMAKE_INSTALL_LIBDIR}/shimmy/shimmy-auto")
 
 # The static library: what the CLI, tests and benchmarks link (tests call internal functions).
 # In-tree it is `shimmy`; installed, shimmy::shimmy_static.
@@ -142,12 +144,32 @@ target_link_options(shimmy_fmi2 PRIVATE LINKER:--no-undefined LINKER:--exclude-l
                     LINKER:--version-script=${CMAKE_SOURCE_DIR}/cmake/fmi2.map)
 set_property(TARGET shimmy_fmi2 APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/cmake/fmi2.map)
 
+# shimmy-auto: AUTO-07p's main program (the Debian package's compiled objects) with shimmy's
+# equations (auto/shimmy_auto.c); the bifurcation analysis runs it (docs/bifurcation.md).
+set(SHIMMY_AUTO_DIR /usr/lib/auto-07p CACHE PATH "AUTO-07p's directory (lib/*.o, lib/libauto_c.a)")
+file(GLOB SHIMMY_AUTO_OBJECTS ${SHIMMY_AUTO_DIR}/lib/*.o)
+find_path(SHIMMY_AUTO_INCLUDE_DIR auto_f2c.h)
+find_library(SHIMMY_GFORTRAN NAMES gfortran libgfortran.so.5)
+if(NOT SHIMMY_AUTO_OBJECTS OR NOT EXISTS ${SHIMMY_AUTO_DIR}/lib/libauto_c.a
+   OR NOT SHIMMY_AUTO_INCLUDE_DIR OR NOT SHIMMY_GFORTRAN)
+  message(FATAL_ERROR "AUTO-07p not found (${SHIMMY_AUTO_DIR}/lib/*.o, libauto_c.a, auto_f2c.h, "
+                      "libgfortran): Debian's auto-07p and gfortran; scripts/deps.sh installs them")
+endif()
+add_executable(shimmy_auto ${CMAKE_SOURCE_DIR}/auto/shimmy_auto.c)
+set_target_properties(shimmy_auto PROPERTIES OUTPUT_NAME shimmy-auto)
+# auto_f2c.h declares the user functions without prototypes, as AUTO's C interface does
+target_compile_options(shimmy_auto PRIVATE -Wno-strict-prototypes -Wno-missing-prototypes)
+target_include_directories(shimmy_auto SYSTEM PRIVATE ${SHIMMY_AUTO_INCLUDE_DIR}
+                           $<TARGET_PROPERTY:PkgConfig::INIH,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(shimmy_auto PRIVATE shimmy ${SHIMMY_AUTO_OBJECTS}
+                      ${SHIMMY_AUTO_DIR}/lib/libauto_c.a ${SHIMMY_GFORTRAN})
+
 file(GLOB SHIMMY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(shimmy_cli ${SHIMMY_CLI_SOURCES})
 set_target_properties(shimmy_cli PROPERTIES OUTPUT_NAME shimmy)
 target_include_directories(shimmy_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(shimmy_cli PRIVATE shimmy)
-add_dependencies(shimmy_cli shimmy_fmi2) # `shimmy fmu` packs it
+add_dependencies(shimmy_cli shimmy_fmi2 shimmy_auto) # `shimmy fmu` packs it; bifurcation runs it
 
 enable_testing()
 file(GLOB SHIMMY_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
@@ -213,6 +235,7 @@ install(TARGETS shimmy_shared shimmy EXPORT shimmyTargets
 install(FILES ${CMAKE_SOURCE_DIR}/include/shimmy.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS shimmy_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS shimmy_fmi2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/shimmy/fmi2)
+install(TARGETS shimmy_auto RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/shimmy)
 install(FILES ${CMAKE_SOURCE_DIR}/docs/shimmy.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 file(GLOB SHIMMY_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.ini)
 install(FILES ${SHIMMY_EXAMPLES} DESTINATION ${CMAKE_INSTALL_DATADIR}/shimmy/examples)

@@ -9,5 +9,6 @@ int cmd_sweep(int argc, char **argv);
 int cmd_stability(int argc, char **argv);
 int cmd_assess(int argc, char **argv);
 int cmd_fmu(int argc, char **argv);
+int cmd_bifurcation(int argc, char **argv);
 
 #endif

@@ -19,6 +19,8 @@ static void usage(FILE *f)
           "  stability [CONFIG] [--speed A:B:N] [--map S.K=SPEC] [--out DIR]\n"
           "                      classical shimmy stability (non-holonomic tyre)\n"
           "  assess [CONFIG]     classical verdict and friction touchdown side by side\n"
+          "  bifurcation [CONFIG] --param S.K=A:B [--param2 S.K=L:H] [--out DIR]\n"
+          "                      limit cycles and bifurcations by continuation (AUTO-07p)\n"
           "  fmu CONFIG [--out FILE] [--airframe inputs|internal]\n"
           "                      the gear as an FMI 2.0 FMU (Model Exchange, Co-Simulation)\n"
           "  keys                every configuration key and what it expects (Markdown)\n"
@@ -58,6 +60,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "stability")) return cmd_stability(argc - 1, argv + 1);
     if (!strcmp(cmd, "assess")) return cmd_assess(argc - 1, argv + 1);
     if (!strcmp(cmd, "fmu")) return cmd_fmu(argc - 1, argv + 1);
+    if (!strcmp(cmd, "bifurcation")) return cmd_bifurcation(argc - 1, argv + 1);
     fprintf(stderr, "shimmy: unknown command '%s'\n", cmd);
     usage(stderr);
     return 2;

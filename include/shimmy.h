@@ -299,7 +299,38 @@ typedef struct {
     shimmy_lock locked;          /* gear coordinates held rigid in the analysis */
     double speed_min, speed_max; /* speed range of the stability analysis, m/s */
     int speed_count;             /* points in that range */
+    double side_force_limit;     /* F_s, N: the elastic side force saturates as F_s tanh(C_F
+                                    lambda / (sigma F_s)) in the nonlinear model (bifurcation);
+                                    NaN: none, linear */
 } shimmy_tyre;
+
+/* [nosegear]: the nose-gear benchmark of nonlinear shimmy (docs/bifurcation.md; Thota,
+ * Krauskopf and Lowenberg 2009): torsion psi, lateral bending delta, tyre deflection lambda. */
+typedef struct {
+    double inertia_z;            /* I_z, torsional inertia about the strut, kg m^2 */
+    double inertia_x;            /* I_x, lateral bending inertia, kg m^2 */
+    double torsional_stiffness;  /* k_psi, N m/rad */
+    double torsional_damping;    /* c_psi, N m s/rad */
+    double lateral_stiffness;    /* k_delta, N m/rad */
+    double lateral_damping;      /* c_delta, N m s/rad */
+    double tread_damping;        /* kappa, N m^2/rad: M_z += -kappa cos(phi) psi_dot / V */
+    double aligning_coefficient; /* c_M_alpha of the aligning torque, m */
+    double relaxation_length;    /* sigma, m */
+    double slip_angle_limit;     /* alpha_g, rad (given in degrees): M_z is 0 beyond it */
+    double strut_length;         /* L_g, m */
+    double radius;               /* R, m */
+    double caster;               /* e, m */
+    double half_length;          /* a, contact half-length, m */
+    double rake;                 /* phi, rad (given in degrees) */
+    double vertical_load;        /* F_z, N */
+    double speed;                /* V, m/s */
+} shimmy_nosegear;
+
+/* [normal_form]: the Hopf normal form r' = mu r + a r^3 + b r^5, theta' = omega, a textbook
+ * case with closed forms (docs/bifurcation.md). */
+typedef struct {
+    double mu, omega, cubic, quintic;
+} shimmy_normal_form;
 
 /* Which CS 25.473 condition a landing run takes: its sprung mass and sink speed. */
 typedef enum {
@@ -359,8 +390,11 @@ typedef struct {
     shimmy_landing landing;
     shimmy_strut strut;
     shimmy_tyre_vertical tyre_vertical;
+    shimmy_nosegear nosegear;
+    shimmy_normal_form normal_form;
     int has_contact, has_gear, has_run, has_tyre; /* which sections the file had */
     int has_landing, has_strut, has_tyre_vertical;
+    int has_nosegear, has_normal_form;
     char source[512];                /* the file it came from, for messages */
 } shimmy_config;
 
@@ -370,7 +404,9 @@ enum {
     SHIMMY_NEED_GEAR = 2,
     SHIMMY_NEED_RUN = 4,
     SHIMMY_NEED_TYRE = 8,
-    SHIMMY_NEED_LANDING = 16 /* [landing], [strut] and [tyre_vertical] */
+    SHIMMY_NEED_LANDING = 16, /* [landing], [strut] and [tyre_vertical] */
+    SHIMMY_NEED_NOSEGEAR = 32,
+    SHIMMY_NEED_NORMAL_FORM = 64
 };
 
 /* Sprung mass and sink speed of a landing configuration's CS 25.473 condition. */
@@ -996,6 +1032,239 @@ int shimmy_write_stability_files(const char *dir, const shimmy_config *cfg,
 int shimmy_write_stability_plots(const char *dir, const shimmy_config *cfg,
                                  const shimmy_stability *res, const shimmy_stability_map *map,
                                  shimmy_error *err);
+
+/* ============================================================================================
+ * Smooth vector fields for nonlinear analysis (docs/bifurcation.md)
+ *
+ * u' = f(u; p1, p2) with p1, p2 two configuration keys ("section.key"). The models:
+ * classical (the gear of [gear] with the [tyre] of the stability analysis and a saturating side
+ * force), friction (the gear rolling on its spot with the regularised law, constant load),
+ * nosegear ([nosegear]) and normal_form ([normal_form]). A field owns its copy of the
+ * configuration and a workspace: one field per thread.
+ * ========================================================================================== */
+
+enum { SHIMMY_FIELD_MAX = 8 }; /* states of a field at most */
+
+typedef enum {
+    SHIMMY_FIELD_CLASSICAL = 0,
+    SHIMMY_FIELD_FRICTION = 1,
+    SHIMMY_FIELD_NOSEGEAR = 2,
+    SHIMMY_FIELD_NORMAL_FORM = 3
+} shimmy_field_model;
+
+/* "classical", "friction", "nosegear", "normal_form"; NULL for an unknown code. */
+const char *shimmy_field_model_name(int model);
+
+/* The model named name (one of the above) into *model; SHIMMY_EINVAL otherwise. */
+int shimmy_field_model_parse(const char *name, int *model, shimmy_error *err);
+
+/* The model a configuration describes when none is named: nosegear or normal_form by their
+ * sections, classical for [gear] + [tyre] without [contact], friction for [gear] + [contact]
+ * without [tyre]; SHIMMY_EINVAL (naming the choice) when it is ambiguous or none fits. */
+int shimmy_field_model_infer(const shimmy_config *cfg, int *model, shimmy_error *err);
+
+typedef struct shimmy_field shimmy_field;
+
+/* Make the field of cfg's model with parameters p1 and p2 (p2 may be NULL): each a key the
+ * model depends on (friction: run.speed and contact.normal_load are inputs; any other key of
+ * [contact] or [gear] makes the touchdown model again at each change, which costs more). */
+int shimmy_field_make(const shimmy_config *cfg, int model, const char *p1, const char *p2,
+                      shimmy_field **out, shimmy_error *err);
+
+/* Free a field (NULL is allowed). */
+void shimmy_field_delete(shimmy_field *field);
+
+/* Number of states n (<= SHIMMY_FIELD_MAX). */
+int shimmy_field_dimension(const shimmy_field *field);
+
+/* Name of state i ("psi", "y_dot", ...), NULL out of range. */
+const char *shimmy_field_state_name(const shimmy_field *field, int i);
+
+/* The parameters' values in the configuration the field was made of (par[1]: 0 without p2;
+ * run.speed of a classical model without [run]: [tyre] speed_min). */
+void shimmy_field_parameters(const shimmy_field *field, double par[2]);
+
+/* du = f(u; par); SHIMMY_EINVAL where par is outside its key's range, SHIMMY_ESOLVER where
+ * the laws do not hold. */
+int shimmy_field_rates(shimmy_field *field, const double *u, const double par[2], double *du,
+                       shimmy_error *err);
+
+/* Jacobian df/du at (u, par), row-major n x n: analytic where the model has one, else central
+ * differences. */
+int shimmy_field_jacobian(shimmy_field *field, const double *u, const double par[2], double *J,
+                          shimmy_error *err);
+
+/* The steady state at par (straight rolling), by Newton from the model's own guess; u gets it. */
+int shimmy_field_equilibrium(shimmy_field *field, const double par[2], double *u,
+                             shimmy_error *err);
+
+/* Eigenvalues of the Jacobian at (u, par), sorted by decreasing real part (n values). */
+int shimmy_field_eigen(shimmy_field *field, const double *u, const double par[2], double *re,
+                       double *im, shimmy_error *err);
+
+/* A long direct simulation (CVODE) from u0: settle, then measure the orbit it settled on. */
+typedef struct {
+    double t_settle; /* s integrated before measuring, > 0 */
+    int cycles;      /* cycles measured after that, >= 2 */
+    double rtol, atol;
+    int component;   /* the state whose upward crossings of its mean mark the cycles */
+} shimmy_settle_options;
+
+typedef struct {
+    int periodic;    /* 1: the last cycles repeat (drift below 1e-6); 0: decayed or not periodic */
+    double period;   /* s, the last cycle's (NaN if none) */
+    double minimum[SHIMMY_FIELD_MAX], maximum[SHIMMY_FIELD_MAX]; /* over the last cycle, exact
+                                                                   extrema (roots of u_i') */
+    double amplitude[SHIMMY_FIELD_MAX]; /* (maximum - minimum) / 2 */
+    double drift;    /* largest relative change of period and amplitudes, last two cycles */
+    double t_end;    /* s, where the measurement ended */
+    double u_end[SHIMMY_FIELD_MAX];
+} shimmy_settled;
+
+/* Options with their defaults: t_settle 60 s, 4 cycles, rtol 1e-10, atol 1e-12, component 0. */
+void shimmy_settle_options_default(shimmy_settle_options *opt);
+
+/* Integrate from u0 at par and measure the settled motion into *out. */
+int shimmy_field_settle(shimmy_field *field, const double par[2], const double *u0,
+                        const shimmy_settle_options *opt, shimmy_settled *out, shimmy_error *err);
+
+/* ============================================================================================
+ * Bifurcation analysis by numerical continuation with AUTO-07p (docs/bifurcation.md)
+ *
+ * Equilibria along p1 with their stability, Hopf, fold and branch points; periodic orbits from
+ * each Hopf point with period, amplitudes, Floquet multipliers, folds, period doublings and
+ * torus bifurcations; with p2, the Hopf and fold points continued in (p1, p2). AUTO runs as a
+ * separate program (shimmy-auto) in a private temporary directory per analysis.
+ * ========================================================================================== */
+
+/* Kinds of branch. */
+typedef enum {
+    SHIMMY_BRANCH_EQUILIBRIA = 1, /* steady states along p1 */
+    SHIMMY_BRANCH_CYCLES = 2,     /* periodic orbits along p1 */
+    SHIMMY_BRANCH_HOPF = 3,       /* Hopf points in (p1, p2) */
+    SHIMMY_BRANCH_FOLD = 4        /* folds of equilibria in (p1, p2) */
+} shimmy_branch_kind;
+
+/* "equilibria", "cycles", "hopf_curve", "fold_curve"; NULL for an unknown code. */
+const char *shimmy_branch_kind_name(int kind);
+
+/* Special points (AUTO's codes): 0 none, BP 1, LP 2, HB 3, UZ -4, LP of cycles 5, BP of cycles
+ * 6, PD 7, TR 8, EP 9, MX -9, and the codimension-two points of the curves (BT, GH, ZH, CP). */
+typedef enum {
+    SHIMMY_POINT_REGULAR = 0,
+    SHIMMY_POINT_BP = 1,
+    SHIMMY_POINT_LP = 2,
+    SHIMMY_POINT_HB = 3,
+    SHIMMY_POINT_UZ = -4,
+    SHIMMY_POINT_LPC = 5,
+    SHIMMY_POINT_BPC = 6,
+    SHIMMY_POINT_PD = 7,
+    SHIMMY_POINT_TR = 8,
+    SHIMMY_POINT_EP = 9,
+    SHIMMY_POINT_MX = -9
+} shimmy_point_type;
+
+/* "HB", "LP", ... ("" for a regular point, "??" for a code not listed). */
+const char *shimmy_point_type_name(int type);
+
+/* One point of a branch. */
+typedef struct {
+    int branch;       /* index into shimmy_bifurcation.branches */
+    int label;        /* AUTO's label of the point in its run */
+    int type;         /* shimmy_point_type (or a codimension-two code) */
+    int stable;       /* 1 stable, 0 unstable, -1 not known (the curves) */
+    double par[2];    /* p1, p2 */
+    double period;    /* cycles and Hopf points: s (NaN otherwise) */
+    double norm;      /* AUTO's L2 norm of the solution */
+    double state[SHIMMY_FIELD_MAX];     /* equilibria: u; cycles: the mean over the orbit */
+    double amplitude[SHIMMY_FIELD_MAX]; /* cycles: (max - min) / 2 of each state; 0 otherwise */
+    double multiplier_re[SHIMMY_FIELD_MAX], multiplier_im[SHIMMY_FIELD_MAX];
+                      /* equilibria: eigenvalues of the Jacobian (1/s); cycles: Floquet
+                         multipliers (AUTO's, 6 digits); NaN where not known */
+} shimmy_bif_point;
+
+/* One branch: a run of AUTO. */
+typedef struct {
+    int kind;         /* shimmy_branch_kind */
+    int from_point;   /* index of the point it starts from (-1: the start equilibrium) */
+    size_t first, count; /* its points are points[first .. first + count - 1] */
+    int ended;        /* 1: reached its bound or its end point; 0: stopped early (see message) */
+    char message[256]; /* why it stopped early ("" if it did not) */
+} shimmy_bif_branch;
+
+/* The result. */
+typedef struct {
+    int model, n;
+    char state_names[SHIMMY_FIELD_MAX][24];
+    char param[2][64];              /* p1, p2 ("" without p2) */
+    double range[2][2];             /* p1 from start to stop, p2 from low to high */
+    size_t npoints, nbranches;
+    shimmy_bif_point *points;
+    shimmy_bif_branch *branches;
+    double auto_seconds;            /* wall time of the AUTO runs */
+    /* with p2: the steady state's stability on a grid over p1's range x p2's bounds, computed
+     * directly (Newton, eigenvalues): max_real[i * grid_n2 + j], 1/s, at (grid_p1[i], grid_p2[j]);
+     * NaN where no steady state was found */
+    int grid_n1, grid_n2;
+    double *grid_p1, *grid_p2, *grid_max_real;
+} shimmy_bifurcation;
+
+/* Progress: called after each AUTO run (done of at most total runs). */
+typedef int (*shimmy_bif_progress_fn)(void *user, int done, int total);
+
+/* What to compute, and AUTO's constants. */
+typedef struct {
+    int model;               /* shimmy_field_model, or -1: shimmy_field_model_infer */
+    char param[2][64];       /* p1, p2 ("" for none) */
+    double start[2], stop[2]; /* p1's range; p2's bounds for the curves */
+    int cycles;              /* 1: continue the periodic orbits from each Hopf point */
+    int max_hopf;            /* at most this many Hopf points continued (cycles, curves) */
+    /* AUTO's constants (docs/bifurcation.md): mesh, steps, tolerances, bounds */
+    int ntst, ncol, nmx, itmx, itnw, nwtn, iad;
+    double ds, dsmin, dsmax, epsl, epsu, epss;
+    double max_period;       /* a cycle branch stops beyond this period, s */
+    int nat;                 /* points put at these values of p1 on every branch along p1 */
+    double at[8];            /*   (type UZ), e.g. for a cycle's amplitude at a given speed */
+    double timeout;          /* s of wall time per AUTO run before it is stopped */
+    shimmy_bif_progress_fn progress;
+    void *progress_user;
+} shimmy_bif_options;
+
+/* Defaults: model -1, cycles 1, max_hopf 4, NTST 40, NCOL 4, NMX 400, ITMX 40, ITNW 7, NWTN 3,
+ * IAD 3, DS 1e-3 of the range, DSMIN 1e-7 and DSMAX 5e-2 of it, EPSL 1e-9, EPSU 1e-9,
+ * EPSS 1e-7, max_period 1e3 s, timeout 600 s, no points "at". */
+void shimmy_bif_options_default(shimmy_bif_options *opt);
+
+/* Set one AUTO constant by its AUTO name, "NTST=60" (NTST, NCOL, NMX, ITMX, ITNW, NWTN, IAD,
+ * DS, DSMIN, DSMAX, EPSL, EPSU, EPSS; DS, DSMIN, DSMAX as fractions of p1's range). */
+int shimmy_bif_options_set(shimmy_bif_options *opt, const char *assignment, shimmy_error *err);
+
+/* Run the analysis of the configuration at config_path (NULL: RG-1) with the overrides sets
+ * (as shimmy_config_set takes them). The AUTO program loads the same configuration, so that
+ * its field is the caller's to the last digit. Fills *out (free with shimmy_bifurcation_free;
+ * zeroed on failure). A branch that stops early is kept with its message, not an error. */
+int shimmy_bifurcation_run(const char *config_path, const char *const *sets, int nsets,
+                           const shimmy_bif_options *opt, shimmy_bifurcation *out,
+                           shimmy_error *err);
+
+/* Free what an analysis allocated. */
+void shimmy_bifurcation_free(shimmy_bifurcation *res);
+
+/* The program that runs AUTO (shimmy-auto): $SHIMMY_AUTO_PROGRAM, beside the library, or where
+ * it was installed; NULL if none is found. */
+const char *shimmy_auto_program(void);
+
+/* dir/bifurcation.csv (every point), dir/bifurcation.json (the special points, the branches
+ * and their messages, the run: config names the file, command may be NULL) and, with p2,
+ * dir/bifurcation_grid.csv (the stability grid); dir must exist. */
+int shimmy_write_bifurcation_files(const char *dir, const shimmy_bifurcation *res,
+                                   const char *config, const char *command, shimmy_error *err);
+
+/* dir/bifurcation.png (amplitude of each state's cycles and the equilibria against p1, stable
+ * solid, unstable dashed, special points marked) and, with p2, dir/bifurcation_2p.png (the
+ * curves in (p1, p2) with the stable and unstable regions). Needs gnuplot. */
+int shimmy_write_bifurcation_plots(const char *dir, const shimmy_bifurcation *res,
+                                   const char *title, shimmy_error *err);
 
 /* ============================================================================================
  * Output: CSV, JSON, plots. Every file is written to a temporary name and renamed.

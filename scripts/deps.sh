@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libsundials-dev liblapacke-dev libopenblas-dev
           libinih-dev libcjson-dev libminizip-dev libxml2-dev unzip gnuplot-nox libopenmpi-dev openmpi-bin
           python3-numpy python3-scipy python3-dev python3-venv python3-cffi python3-pytest
-          python3-setuptools python3-wheel python3-matplotlib)
+          python3-setuptools python3-wheel python3-matplotlib auto-07p gfortran)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

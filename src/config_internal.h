@@ -91,14 +91,15 @@ void cfg_default(const cfg_section *sec, const cfg_seen *seen, const char *key, 
 int cfg_exactly_one(const cfg_section *sec, const cfg_seen *seen, const char *k1, const char *k2,
                     const char *why, shimmy_error *err);
 
-/* ---- the sections (config_sections.c, config_tyre.c, config_landing.c) ---- */
+/* ---- the sections (config_sections.c, config_tyre.c, config_landing.c, config_nosegear.c) ---- */
 
 extern const cfg_section shimmy_cfg_contact, shimmy_cfg_gear, shimmy_cfg_run, shimmy_cfg_tyre;
 extern const cfg_section shimmy_cfg_landing, shimmy_cfg_strut, shimmy_cfg_tyre_vertical;
+extern const cfg_section shimmy_cfg_nosegear, shimmy_cfg_normal_form;
 
 /* ---- config_registry.c: every section and key by name ---- */
 
-enum { CFG_NSECTIONS = 7 };
+enum { CFG_NSECTIONS = 9 };
 
 /* The sections in file order. */
 extern const cfg_section *const cfg_sections[CFG_NSECTIONS];

@@ -11,7 +11,8 @@
 
 const cfg_section *const cfg_sections[CFG_NSECTIONS] = {
     &shimmy_cfg_contact, &shimmy_cfg_gear,  &shimmy_cfg_run,          &shimmy_cfg_tyre,
-    &shimmy_cfg_landing, &shimmy_cfg_strut, &shimmy_cfg_tyre_vertical};
+    &shimmy_cfg_landing, &shimmy_cfg_strut, &shimmy_cfg_tyre_vertical, &shimmy_cfg_nosegear,
+    &shimmy_cfg_normal_form};
 
 const cfg_section *cfg_find_section(const char *name)
 {

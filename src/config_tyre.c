@@ -33,6 +33,9 @@ static const cfg_key tyre_keys[] = {
      "highest speed of the stability analysis, m/s", "m/s"},
     {"speed_count", CFG_INT, OFF(tyre.speed_count), 2, 1e6, 0, NULL,
      "number of speeds in that range", ""},
+    {"side_force_limit", CFG_DOUBLE, OFF(tyre.side_force_limit), 0, 1e12, CFG_LO_OPEN, NULL,
+     "saturation F_s of the elastic side force, F_s tanh(C_F lambda / (sigma F_s)), in the "
+     "nonlinear model of the bifurcation analysis (default: none, linear), N", "N"},
 };
 
 static int tyre_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen *seen,
@@ -61,6 +64,7 @@ static int tyre_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_see
         t->twist_coefficient = NAN;
     cfg_default(sec, seen, "speed_min", &t->speed_min, 1);
     cfg_default(sec, seen, "speed_max", &t->speed_max, 100);
+    cfg_default(sec, seen, "side_force_limit", &t->side_force_limit, NAN);
     if (!seen->line[cfg_key_index(sec, "speed_count")])
         t->speed_count = 400;
     if (!(t->speed_max > t->speed_min))

@@ -94,7 +94,9 @@ static void add_effective(cJSON *run, const shimmy_config *cfg)
         const shimmy_param *p = shimmy_param_at(i);
         if ((!strcmp(p->section, "gear") && !cfg->has_gear) ||
             (!strcmp(p->section, "run") && !cfg->has_run) ||
-            (!strcmp(p->section, "tyre") && !cfg->has_tyre))
+            (!strcmp(p->section, "tyre") && !cfg->has_tyre) ||
+            (!strcmp(p->section, "nosegear") && !cfg->has_nosegear) ||
+            (!strcmp(p->section, "normal_form") && !cfg->has_normal_form))
             continue;
         if (strcmp(p->section, name) != 0) {
             name = p->section;

@@ -79,6 +79,31 @@ if "$P/bin/shimmy" fmu "$P/share/shimmy/examples/rg1.ini" --out "$TMP/rg1.fmu" >
 else
     bad "installed shimmy fmu failed: $(cat "$TMP/fmu.err")"
 fi
+# the installed `shimmy bifurcation` runs the installed AUTO program, LIBDIR/shimmy/shimmy-auto,
+# found from the program's place (no SHIMMY_AUTO_PROGRAM): the Hopf normal form's Hopf point
+AUTO_PROG=$P/$LIBDIR/shimmy/shimmy-auto
+check '[ -f "$AUTO_PROG" ] && [ -x "$AUTO_PROG" ]' "not installed or not executable: $LIBDIR/shimmy/shimmy-auto"
+printf '[normal_form]\nmu = -1\n' >"$TMP/normal_form.ini"
+bif_hb() { # OUT: run the installed shimmy bifurcation on the normal form into OUT
+    (unset SHIMMY_AUTO_PROGRAM SHIMMY_AUTO_KEEP; "$P/bin/shimmy" bifurcation "$TMP/normal_form.ini" \
+        --param normal_form.mu=-1:1 --no-plot --out "$1" >/dev/null 2>"$1.err")
+}
+if bif_hb "$TMP/bif"; then
+    check 'python3 -c "import json, sys; sp = json.load(open(sys.argv[1]))[\"special_points\"]; sys.exit(0 if any(p[\"type\"] == \"HB\" and abs(p[\"normal_form.mu\"]) < 1e-6 for p in sp) else 1)" "$TMP/bif/bifurcation.json"' \
+        "installed shimmy bifurcation: no HB at mu = 0 in bifurcation.json"
+    # and it was the installed program that ran: without it, none is found (unless the build's
+    # own install path holds one, which would then be found instead)
+    BUILD_AUTO=$(sed -n 's/^CMAKE_INSTALL_PREFIX:[A-Z]*=//p' "$BUILD/CMakeCache.txt")/$LIBDIR/shimmy/shimmy-auto
+    if [ ! -e "$BUILD_AUTO" ] && mv "$AUTO_PROG" "$AUTO_PROG.away"; then
+        bif_hb "$TMP/bif_none"
+        rc=$?
+        mv "$AUTO_PROG.away" "$AUTO_PROG"
+        check '[ $rc -ne 0 ] && grep -q "shimmy-auto.*not found" "$TMP/bif_none.err"' \
+            "installed shimmy bifurcation without the installed shimmy-auto: exit $rc, $(cat "$TMP/bif_none.err")"
+    fi
+else
+    bad "installed shimmy bifurcation failed: $(cat "$TMP/bif.err")"
+fi
 # summary.json holds 15 significant digits where they read back within an ulp (cJSON): compare
 # there; the consumers' %.17g values must agree with each other to the bit.
 g15() { python3 -c 'import json, sys; print("%.15g" % float(json.load(open(sys.argv[1]))["spinup_time"]))' "$1" 2>/dev/null; }

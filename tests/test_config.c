@@ -420,9 +420,10 @@ static void test_registry(void)
               "get %s: %s", p->name, err.message);
         if (!value[0] || !strcmp(p->section, "tyre") || strstr(p->name, "pressure_exponent") ||
             strstr(p->name, "load_rise_time") || !strcmp(p->section, "landing") ||
-            !strcmp(p->section, "strut") || !strcmp(p->section, "tyre_vertical"))
+            !strcmp(p->section, "strut") || !strcmp(p->section, "tyre_vertical") ||
+            !strcmp(p->section, "nosegear") || !strcmp(p->section, "normal_form"))
             continue; /* tables not given, NaN; keys that RG-1's rules leave unused, sections
-                         it has not (test_landing.c) */
+                         it has not (test_landing.c, test_nosegear_sections) */
         snprintf(assignment, sizeof assignment, "%s=%s", p->name, value);
         back = cfg;
         int rc = shimmy_config_set(&back, assignment, &err);
@@ -479,8 +480,62 @@ static void test_registry(void)
           "another fingerprint");
 }
 
+/* [nosegear] and [normal_form]: required keys, degrees, the normal form's defaults and rule,
+ * and their values' round trip through shimmy_config_get and shimmy_config_set. */
+static void test_nosegear_sections(void)
+{
+    static const char nose[] =
+        "[nosegear]\ninertia_z = 100\ninertia_x = 600\ntorsional_stiffness = 3e5\n"
+        "torsional_damping = 110\nlateral_stiffness = 3.24e6\nlateral_damping = 100\n"
+        "tread_damping = 570\naligning_coefficient = 1\nrelaxation_length = 0.3\n"
+        "slip_angle_limit_deg = 10\nstrut_length = 2.5\nradius = 0.362\ncaster = 0.16\n"
+        "half_length = 0.1\nrake_deg = 14.7308\nvertical_load = 60000\nspeed = 50\n";
+    shimmy_config cfg, back;
+    shimmy_error err = {0};
+    CHECK(shimmy_config_load_string(nose, "nose.ini", SHIMMY_NEED_NOSEGEAR, &cfg, &err) ==
+              SHIMMY_OK, "nose gear: %s", err.message);
+    CHECK(cfg.has_nosegear && !cfg.has_gear, "sections");
+    CHECK_NEAR(cfg.nosegear.rake, 14.7308 * M_PI / 180, 1e-15, "rake in radians");
+    CHECK_NEAR(cfg.nosegear.slip_angle_limit, M_PI / 18, 1e-15, "alpha_g in radians");
+    int rounds = 0;
+    for (int i = 0; i < shimmy_param_count(); i++) {
+        const shimmy_param *p = shimmy_param_at(i);
+        char value[4096], assignment[4300];
+        if (strcmp(p->section, "nosegear") != 0)
+            continue;
+        shimmy_config_get(&cfg, p->name, value, sizeof value, &err);
+        snprintf(assignment, sizeof assignment, "%s=%s", p->name, value);
+        back = cfg;
+        CHECK(shimmy_config_set(&back, assignment, &err) == SHIMMY_OK, "%s", err.message);
+        double a = NAN, b = NAN;
+        shimmy_config_get_number(&cfg, p->name, &a, &err);
+        shimmy_config_get_number(&back, p->name, &b, &err);
+        CHECK(fabs(a - b) <= 1e-13 * fabs(a), "%s round trip %.17g -> %.17g", p->name, a, b);
+        rounds++;
+    }
+    CHECK(rounds == 17, "%d nose-gear keys", rounds);
+    /* a key left out is an error naming it; a negative inertia is refused */
+    char text[sizeof nose];
+    snprintf(text, sizeof text, "%s", nose);
+    char *k = strstr(text, "inertia_x");
+    *k = ';';
+    CHECK(shimmy_config_load_string(text, "nose.ini", 0, &back, &err) == SHIMMY_ECONFIG &&
+              strstr(err.message, "inertia_x"), "missing inertia_x: %s", err.message);
+    CHECK(shimmy_config_set(&cfg, "nosegear.inertia_z=-1", &err) == SHIMMY_ECONFIG, "I_z < 0");
+    /* the normal form: defaults, and a subcritical cubic needs a bounding quintic */
+    CHECK(shimmy_config_load_string("[normal_form]\nmu = 0.1\n", "nf.ini", 0, &cfg, &err) ==
+              SHIMMY_OK && cfg.normal_form.omega == 1 && cfg.normal_form.cubic == -1 &&
+              cfg.normal_form.quintic == 0, "normal form defaults: %s", err.message);
+    CHECK(shimmy_config_load_string("[normal_form]\nmu = 0.1\ncubic = 1\n", "nf.ini", 0, &cfg,
+                                    &err) == SHIMMY_ECONFIG && strstr(err.message, "quintic"),
+          "subcritical without quintic: %s", err.message);
+    CHECK(shimmy_config_load_string("[normal_form]\nomega = 1\n", "nf.ini", 0, &cfg, &err) ==
+              SHIMMY_ECONFIG && strstr(err.message, "mu"), "mu required: %s", err.message);
+}
+
 int main(void)
 {
+    test_nosegear_sections();
     test_load_table_nominal();
     test_registry();
     test_long_tables();
