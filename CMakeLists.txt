@@ -146,9 +146,15 @@ set_property(TARGET shimmy_fmi2 APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}
 
 # shimmy-auto: AUTO-07p's main program (the Debian package's compiled objects) with shimmy's
 # equations (auto/shimmy_auto.c); the bifurcation analysis runs it (docs/bifurcation.md).
-set(SHIMMY_AUTO_DIR /usr/lib/auto-07p CACHE PATH "AUTO-07p's directory (lib/*.o, lib/libauto_c.a)")
+# Debian's scripts take AUTO's place from AUTO_DIR and default to /usr/lib/auto-07p, but keep
+# its headers in /usr/include, not $AUTO_DIR/include: both places are looked in.
+set(_shimmy_auto_default /usr/lib/auto-07p)
+if(DEFINED ENV{AUTO_DIR} AND EXISTS "$ENV{AUTO_DIR}/lib/libauto_c.a")
+  set(_shimmy_auto_default "$ENV{AUTO_DIR}")
+endif()
+set(SHIMMY_AUTO_DIR ${_shimmy_auto_default} CACHE PATH "AUTO-07p's directory (lib/*.o, lib/libauto_c.a)")
 file(GLOB SHIMMY_AUTO_OBJECTS ${SHIMMY_AUTO_DIR}/lib/*.o)
-find_path(SHIMMY_AUTO_INCLUDE_DIR auto_f2c.h)
+find_path(SHIMMY_AUTO_INCLUDE_DIR auto_f2c.h HINTS ${SHIMMY_AUTO_DIR}/include)
 find_library(SHIMMY_GFORTRAN NAMES gfortran libgfortran.so.5)
 if(NOT SHIMMY_AUTO_OBJECTS OR NOT EXISTS ${SHIMMY_AUTO_DIR}/lib/libauto_c.a
    OR NOT SHIMMY_AUTO_INCLUDE_DIR OR NOT SHIMMY_GFORTRAN)

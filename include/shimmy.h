@@ -1230,7 +1230,7 @@ typedef struct {
     void *progress_user;
 } shimmy_bif_options;
 
-/* Defaults: model -1, cycles 1, max_hopf 4, NTST 40, NCOL 4, NMX 400, ITMX 40, ITNW 7, NWTN 3,
+/* Defaults: model -1, cycles 1, max_hopf 4, NTST 40, NCOL 4, NMX 400, ITMX 15, ITNW 7, NWTN 3,
  * IAD 3, DS 1e-3 of the range, DSMIN 1e-7 and DSMAX 5e-2 of it, EPSL 1e-9, EPSU 1e-9,
  * EPSS 1e-7, max_period 1e3 s, timeout 600 s, no points "at". */
 void shimmy_bif_options_default(shimmy_bif_options *opt);

@@ -27,6 +27,7 @@ if [ "$system" = 1 ]; then
   prefix=/usr/local
   cmake --install build-python --prefix "$prefix" >/dev/null
   ldconfig 2>/dev/null || true
+  rm -rf python/build
   PKG_CONFIG_PATH="$prefix/lib/pkgconfig" "$py" -m pip install --break-system-packages \
     --no-build-isolation --no-index --no-deps --force-reinstall --quiet ./python
   echo "pyshimmy: installed into the system ($prefix)" >&2
@@ -35,6 +36,9 @@ fi
 [ -x "$venv/bin/python" ] || "$py" -m venv --system-site-packages "$venv"
 prefix="$(cd "$venv" && pwd)"
 cmake --install build-python --prefix "$prefix" >/dev/null   # libshimmy, shimmy.h, the shimmy CLI
+# setuptools keeps the extension's object while its generated C source is unchanged, even
+# when shimmy.h (the structs it compiles against) has changed: build it afresh
+rm -rf python/build
 PKG_CONFIG_PATH="$prefix/lib/pkgconfig" "$venv/bin/python" -m pip install --no-build-isolation \
   --no-index --no-deps --force-reinstall --quiet ./python
 if [ "$test" = 1 ]; then

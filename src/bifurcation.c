@@ -1,8 +1,6 @@
 /* Bifurcation analysis by continuation with AUTO-07p (docs/bifurcation.md): the equilibria
  * along p1, the cycles from each Hopf point, the Hopf and fold points in (p1, p2). Each run of
  * AUTO is a run of shimmy-auto in its own directory under the analysis's private one. */
-#define _GNU_SOURCE /* realpath, dladdr */
-#include <dlfcn.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -12,6 +10,7 @@
 #include <unistd.h>
 
 #include "bifurcation_internal.h"
+#include "io_internal.h"
 
 #ifndef SHIMMY_AUTO_PROGRAM_INSTALL
 #define SHIMMY_AUTO_PROGRAM_INSTALL ""
@@ -25,29 +24,11 @@ static const char auto_anchor = 0; /* an object of this library, to find where i
 const char *shimmy_auto_program(void)
 {
     static _Thread_local char found[PATH_MAX];
-    const char *env = getenv("SHIMMY_AUTO_PROGRAM");
-    if (env && *env)
-        return env;
-    Dl_info info;
-    if (dladdr(&auto_anchor, &info) && info.dli_fname) {
-        char dir[4096];
-        snprintf(dir, sizeof dir, "%s", info.dli_fname);
-        char *slash = strrchr(dir, '/');
-        if (slash)
-            *slash = 0;
-        /* an install's LIBDIR/shimmy/, a build tree's top, or a program's ../lib/shimmy/ */
-        const char *rel[3] = {"shimmy/shimmy-auto", "shimmy-auto", SHIMMY_AUTO_PROGRAM_FROM_BIN};
-        for (int i = 0; slash && i < 3; i++) {
-            char path[4200];
-            snprintf(path, sizeof path, "%s/%s", dir, rel[i]);
-            /* absolute: the program runs in another directory */
-            if (access(path, X_OK) == 0 && strlen(path) < PATH_MAX && realpath(path, found))
-                return found;
-        }
-    }
-    if (*SHIMMY_AUTO_PROGRAM_INSTALL && access(SHIMMY_AUTO_PROGRAM_INSTALL, X_OK) == 0)
-        return SHIMMY_AUTO_PROGRAM_INSTALL;
-    return NULL;
+    /* an install's LIBDIR/shimmy/, a build tree's top, or a program's ../LIBDIR/shimmy/; made
+     * absolute: the program runs in another directory */
+    const char *rel[3] = {"shimmy/shimmy-auto", "shimmy-auto", SHIMMY_AUTO_PROGRAM_FROM_BIN};
+    return io_companion(&auto_anchor, "SHIMMY_AUTO_PROGRAM", rel, SHIMMY_AUTO_PROGRAM_INSTALL,
+                        X_OK, 1, found, sizeof found);
 }
 
 static const char *const kind_names[] = {"equilibria", "cycles", "hopf_curve", "fold_curve"};
@@ -78,7 +59,7 @@ void shimmy_bif_options_default(shimmy_bif_options *o)
     o->model = -1;
     o->cycles = 1;
     o->max_hopf = 4;
-    o->ntst = 40, o->ncol = 4, o->nmx = 400, o->itmx = 40, o->itnw = 7, o->nwtn = 3, o->iad = 3;
+    o->ntst = 40, o->ncol = 4, o->nmx = 400, o->itmx = 15, o->itnw = 7, o->nwtn = 3, o->iad = 3;
     o->ds = 1e-3, o->dsmin = 1e-7, o->dsmax = 5e-2;
     o->epsl = 1e-9, o->epsu = 1e-9, o->epss = 1e-7;
     o->max_period = 1e3;

@@ -8,6 +8,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "io_internal.h"
 #include "shimmy.h"
 
 static int join(char *buf, size_t size, const char *dir, const char *name, shimmy_error *err)
@@ -163,18 +164,7 @@ static int write_json(const char *path, const shimmy_bifurcation *r, const char 
     cJSON *root = result_json(r, config, command);
     char *text = root ? cJSON_Print(root) : NULL;
     cJSON_Delete(root);
-    if (!text)
-        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
-    char tmp[4200];
-    FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
-    if (!f) {
-        free(text);
-        return err->status;
-    }
-    fputs(text, f);
-    fputc('\n', f);
-    free(text);
-    return shimmy_file_commit(f, tmp, path, err);
+    return io_write_text(path, text, err);
 }
 
 int shimmy_write_bifurcation_files(const char *dir, const shimmy_bifurcation *res,

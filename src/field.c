@@ -264,6 +264,41 @@ static double state_scale(double guess)
     return fmax(fabs(guess), 1e-6);
 }
 
+static double norm2(int n, const double *r)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += r[i] * r[i];
+    return s;
+}
+
+/* One damped Newton step: the full step, halved until the residual falls (a steep law, as
+ * friction within delta of zero slip, throws the full step far out). */
+static int newton_step(shimmy_field *f, const double par[2], double *u, double *r, double *J,
+                       const double *scale, double *step, shimmy_error *err)
+{
+    const int n = f->n;
+    double d[SHIMMY_FIELD_MAX], trial[SHIMMY_FIELD_MAX], rt[SHIMMY_FIELD_MAX];
+    memcpy(d, r, sizeof(double) * (size_t)n);
+    if (field_solve(n, J, d) != 0)
+        return shimmy_error_set(err, SHIMMY_ESOLVER, "%s model at %s = %g: the Jacobian of "
+                                "the steady state is singular", model_names[f->model],
+                                f->pname[0], par[0]);
+    double r0 = norm2(n, r), lambda = 1;
+    for (int half = 0; half < 40; half++, lambda /= 2) {
+        for (int i = 0; i < n; i++)
+            trial[i] = u[i] - lambda * d[i];
+        if (f->rates(f, trial, rt, err) == SHIMMY_OK && norm2(n, rt) < r0)
+            break;
+    }
+    *step = 0;
+    for (int i = 0; i < n; i++) {
+        *step = fmax(*step, fabs(lambda * d[i]) / scale[i]);
+        u[i] = trial[i];
+    }
+    return SHIMMY_OK;
+}
+
 int shimmy_field_equilibrium(shimmy_field *field, const double par[2], double *u,
                              shimmy_error *err)
 {
@@ -275,24 +310,17 @@ int shimmy_field_equilibrium(shimmy_field *field, const double par[2], double *u
     field->guess(field, u);
     for (int i = 0; i < n; i++)
         scale[i] = state_scale(u[i]);
-    for (int it = 0; it < 60; it++) {
-        if ((rc = shimmy_field_rates(field, u, par, r, err)) ||
-            (rc = shimmy_field_jacobian(field, u, par, J, err)))
-            return rc;
-        if (field_solve(n, J, r) != 0)
-            return shimmy_error_set(err, SHIMMY_ESOLVER, "%s model at %s = %g: the Jacobian of "
-                                    "the steady state is singular", model_names[field->model],
-                                    field->pname[0], par[0]);
+    for (int it = 0; it < 100; it++) {
         double step = 0;
-        for (int i = 0; i < n; i++) {
-            u[i] -= r[i];
-            step = fmax(step, fabs(r[i]) / scale[i]);
-        }
+        if ((rc = shimmy_field_rates(field, u, par, r, err)) ||
+            (rc = shimmy_field_jacobian(field, u, par, J, err)) ||
+            (rc = newton_step(field, par, u, r, J, scale, &step, err)))
+            return rc;
         if (step < 1e-13)
             return SHIMMY_OK;
     }
     return shimmy_error_set(err, SHIMMY_ESOLVER, "%s model at %s = %g: Newton's method found no "
-                            "steady state in 60 steps", model_names[field->model],
+                            "steady state in 100 steps", model_names[field->model],
                             field->pname[0], par[0]);
 }
 

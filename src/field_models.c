@@ -85,6 +85,57 @@ static int nosegear_rates(shimmy_field *f, const double *u, double *du, shimmy_e
 }
 
 /* ---------------------------------------------------------------------------------------- */
+/* The nose gear's and the normal form's keys are plain numbers of their section: the model
+ * takes a value itself (AUTO changes a parameter at every collocation point), checked against
+ * the key's range as shimmy_config_set would. */
+
+static double *plain_slot(shimmy_field *f, const char *name)
+{
+    shimmy_nosegear *n = &f->cfg.nosegear;
+    shimmy_normal_form *m = &f->cfg.normal_form;
+    static const char *const ng[] = {"inertia_z", "inertia_x", "torsional_stiffness",
+                                     "torsional_damping", "lateral_stiffness", "lateral_damping",
+                                     "tread_damping", "aligning_coefficient", "relaxation_length",
+                                     "slip_angle_limit_deg", "strut_length", "radius", "caster",
+                                     "half_length", "rake_deg", "vertical_load", "speed"};
+    double *ns[] = {&n->inertia_z, &n->inertia_x, &n->torsional_stiffness,
+                    &n->torsional_damping, &n->lateral_stiffness, &n->lateral_damping,
+                    &n->tread_damping, &n->aligning_coefficient, &n->relaxation_length,
+                    &n->slip_angle_limit, &n->strut_length, &n->radius, &n->caster,
+                    &n->half_length, &n->rake, &n->vertical_load, &n->speed};
+    static const char *const nf[] = {"mu", "omega", "cubic", "quintic"};
+    double *ms[] = {&m->mu, &m->omega, &m->cubic, &m->quintic};
+    const char *key = strchr(name, '.') + 1;
+    int nose = f->model == SHIMMY_FIELD_NOSEGEAR;
+    for (int i = 0; i < (nose ? 17 : 4); i++)
+        if (strcmp(key, nose ? ng[i] : nf[i]) == 0)
+            return nose ? ns[i] : ms[i];
+    return NULL;
+}
+
+static int plain_apply(shimmy_field *f, int k, double value, shimmy_error *err)
+{
+    const shimmy_param *p = shimmy_param_at(shimmy_param_find(f->pname[k]));
+    double *slot = plain_slot(f, f->pname[k]);
+    int low = p->min_excluded ? !(value > p->min) : !(value >= p->min);
+    int high = p->max_excluded ? !(value < p->max) : !(value <= p->max);
+    if (!slot || low || high)
+        return shimmy_error_set(err, SHIMMY_EINVAL, "parameter %s = %g: expected a number from "
+                                "%g%s to %g%s (%s)", f->pname[k], value, p->min,
+                                p->min_excluded ? " (excluded)" : "", p->max,
+                                p->max_excluded ? " (excluded)" : "", p->description);
+    const shimmy_normal_form *m = &f->cfg.normal_form;
+    double cubic = strcmp(p->key, "cubic") == 0 ? value : m->cubic;
+    double quintic = strcmp(p->key, "quintic") == 0 ? value : m->quintic;
+    if (f->model == SHIMMY_FIELD_NORMAL_FORM && cubic > 0 && !(quintic < 0))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "parameter %s = %g: cubic > 0 needs "
+                                "quintic < 0 (the cycles would grow without bound)", f->pname[k],
+                                value);
+    *slot = p->type == SHIMMY_PARAM_DEGREES ? value * (M_PI / 180) : value;
+    return SHIMMY_OK;
+}
+
+/* ---------------------------------------------------------------------------------------- */
 /* Classical gear: z' = A(V) z with the elastic side force saturated                       */
 
 static int classical_rebuild(shimmy_field *f, shimmy_error *err)
@@ -289,6 +340,7 @@ int field_models_init(shimmy_field *f, shimmy_error *err)
         name_states(f, 2, names);
         f->rates = normal_form_rates;
         f->jacobian = normal_form_jacobian;
+        f->apply = plain_apply;
         return SHIMMY_OK;
     }
     case SHIMMY_FIELD_NOSEGEAR: {
@@ -298,6 +350,7 @@ int field_models_init(shimmy_field *f, shimmy_error *err)
                                     "expected the nose gear's parameters", c->source);
         name_states(f, 5, names);
         f->rates = nosegear_rates;
+        f->apply = plain_apply;
         return SHIMMY_OK;
     }
     case SHIMMY_FIELD_CLASSICAL:
@@ -321,9 +374,9 @@ int field_models_param_kind(const shimmy_field *f, const char *name)
     size_t len = dot ? (size_t)(dot - name) : 0;
     switch (f->model) {
     case SHIMMY_FIELD_NORMAL_FORM:
-        return len == 11 && strncmp(name, "normal_form", len) == 0 ? 0 : -1;
+        return len == 11 && strncmp(name, "normal_form", len) == 0 ? 1 : -1;
     case SHIMMY_FIELD_NOSEGEAR:
-        return len == 8 && strncmp(name, "nosegear", len) == 0 ? 0 : -1;
+        return len == 8 && strncmp(name, "nosegear", len) == 0 ? 1 : -1;
     case SHIMMY_FIELD_CLASSICAL:
         if (strcmp(name, "run.speed") == 0)
             return 1;

@@ -14,6 +14,7 @@
 #include <zip.h>
 
 #include "fmu_internal.h"
+#include "io_internal.h"
 
 #ifndef SHIMMY_FMU_BINARY_INSTALL
 #define SHIMMY_FMU_BINARY_INSTALL ""
@@ -27,29 +28,10 @@ static const char fmu_anchor = 0; /* an object of this library, to find where it
 const char *shimmy_fmu_binary(void)
 {
     static _Thread_local char found[4200];
-    const char *env = getenv("SHIMMY_FMU_BINARY");
-    if (env && *env)
-        return env;
-    /* where an install put it relative to libshimmy.so (or to a program linked statically),
-     * which holds wherever the prefix went; or beside the library in a build tree */
-    Dl_info info;
-    if (dladdr(&fmu_anchor, &info) && info.dli_fname) {
-        char dir[4096];
-        snprintf(dir, sizeof dir, "%s", info.dli_fname);
-        char *slash = strrchr(dir, '/');
-        if (slash)
-            *slash = 0;
-        const char *rel[3] = {"shimmy/fmi2/shimmy_fmi2.so", "shimmy_fmi2.so",
-                              SHIMMY_FMU_BINARY_FROM_BIN};
-        for (int i = 0; slash && i < 3; i++) {
-            snprintf(found, sizeof found, "%s/%s", dir, rel[i]);
-            if (access(found, R_OK) == 0)
-                return found;
-        }
-    }
-    if (*SHIMMY_FMU_BINARY_INSTALL && access(SHIMMY_FMU_BINARY_INSTALL, R_OK) == 0)
-        return SHIMMY_FMU_BINARY_INSTALL;
-    return NULL;
+    const char *rel[3] = {"shimmy/fmi2/shimmy_fmi2.so", "shimmy_fmi2.so",
+                          SHIMMY_FMU_BINARY_FROM_BIN};
+    return io_companion(&fmu_anchor, "SHIMMY_FMU_BINARY", rel, SHIMMY_FMU_BINARY_INSTALL, R_OK, 0,
+                        found, sizeof found);
 }
 
 static int valid_identifier(const char *s)

@@ -1,6 +1,9 @@
 /* File helpers: every output goes to a temporary name and is renamed when complete, so a
  * reader never sees a half-written file. */
+#define _GNU_SOURCE /* dladdr, realpath */
+#include <dlfcn.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,8 +13,67 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io_internal.h"
 #include "plot_internal.h"
 #include "shimmy.h"
+
+int io_write_text(const char *path, char *text, shimmy_error *err)
+{
+    if (!text)
+        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory printing JSON");
+    char tmp[4200];
+    FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
+    if (!f) {
+        free(text);
+        return err ? err->status : SHIMMY_EIO;
+    }
+    fputs(text, f);
+    fputc('\n', f);
+    free(text);
+    return shimmy_file_commit(f, tmp, path, err);
+}
+
+/* path as found: copied, or made absolute (the caller may run it in another directory). */
+static const char *take_path(const char *path, int absolute, char *found, size_t size)
+{
+    char real[PATH_MAX];
+    if (absolute && realpath(path, real))
+        path = real;
+    if (strlen(path) >= size)
+        return NULL;
+    memcpy(found, path, strlen(path) + 1);
+    return found;
+}
+
+const char *io_companion(const void *anchor, const char *env, const char *const rel[3],
+                         const char *install, int mode, int absolute, char *found, size_t size)
+{
+    const char *given = getenv(env);
+    if (given && *given)
+        return given;
+    /* where an install put it relative to libshimmy.so (or to a program linked statically),
+     * which holds wherever the prefix went; or beside the library in a build tree */
+    Dl_info info;
+    if (dladdr(anchor, &info) && info.dli_fname) {
+        char dir[4096], path[4400];
+        snprintf(dir, sizeof dir, "%s", info.dli_fname);
+        /* a program run through PATH is named without its directory: the kernel knows it */
+        ssize_t n = strchr(dir, '/') ? -1 : readlink("/proc/self/exe", dir, sizeof dir - 1);
+        if (n > 0)
+            dir[n] = 0;
+        char *slash = strrchr(dir, '/');
+        if (slash)
+            *slash = 0;
+        for (int i = 0; slash && i < 3; i++) {
+            snprintf(path, sizeof path, "%s/%s", dir, rel[i]);
+            if (access(path, mode) == 0)
+                return take_path(path, absolute, found, size);
+        }
+    }
+    if (*install && access(install, mode) == 0)
+        return take_path(install, absolute, found, size);
+    return NULL;
+}
 
 FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err)
 {

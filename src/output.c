@@ -8,6 +8,7 @@
 #include <cjson/cJSON.h>
 
 #include "format_internal.h"
+#include "io_internal.h"
 #include "plot_internal.h"
 #include "shimmy.h"
 #include "summary_fields.h"
@@ -137,18 +138,7 @@ int shimmy_write_summary_json(const char *path, const shimmy_summary *s, const s
     }
     char *text = cJSON_Print(o);
     cJSON_Delete(o);
-    if (!text)
-        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory printing JSON");
-    char tmp[4096];
-    FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
-    if (!f) {
-        free(text);
-        return err ? err->status : SHIMMY_EIO;
-    }
-    fputs(text, f);
-    fputc('\n', f);
-    free(text);
-    return shimmy_file_commit(f, tmp, path, err);
+    return io_write_text(path, text, err);
 }
 
 /* gnuplot writes each figure to a temporary name; renamed only when gnuplot succeeded. */

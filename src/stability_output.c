@@ -9,6 +9,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "io_internal.h"
 #include "shimmy.h"
 
 static int join(char *buf, size_t size, const char *dir, const char *name, shimmy_error *err)
@@ -98,18 +99,7 @@ static int write_json(const char *path, const shimmy_config *cfg, const shimmy_s
         map_json(root, map);
     char *text = cJSON_Print(root);
     cJSON_Delete(root);
-    if (!text)
-        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
-    char tmp[4200];
-    FILE *f = shimmy_file_begin(path, tmp, sizeof tmp, err);
-    if (!f) {
-        free(text);
-        return err->status;
-    }
-    fputs(text, f);
-    fputc('\n', f);
-    free(text);
-    return shimmy_file_commit(f, tmp, path, err);
+    return io_write_text(path, text, err);
 }
 
 /* Grid of the map: value, speed, largest real part at that speed, stable there. */

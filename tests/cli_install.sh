@@ -59,7 +59,7 @@ if command -v groff >/dev/null; then
     groff -man -Tutf8 -ww -z "$P/share/man/man1/shimmy.1" 2>"$TMP/groff.err"
     check '[ ! -s "$TMP/groff.err" ]' "groff warnings in shimmy.1: $(head -5 "$TMP/groff.err")"
 fi
-for c in simulate contact sweep stability assess fmu keys version; do
+for c in simulate contact sweep stability assess bifurcation fmu keys version; do
     check 'grep -q "^\.SS $c\b" "$P/share/man/man1/shimmy.1"' "shimmy.1 has no section for '$c'"
 done
 

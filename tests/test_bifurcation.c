@@ -127,7 +127,7 @@ static void test_supercritical(void)
     CHECK(nu == 4, "%d cycle points at the asked mu", nu);
     for (int k = 0; k < nu; k++) {
         double mu = p[k]->par[0], rad = sqrt(mu);
-        CHECK(fabs(mu - at[k]) < 1e-8, "UZ at %.17g", mu); /* AUTO's EPSS and 11 digits */
+        CHECK(fabs(mu - at[k]) < 1e-7, "UZ at %.17g", mu); /* located to EPSS */
         /* the square-root law and the period, to 1e-5 */
         CHECK(fabs(p[k]->amplitude[0] - rad) < 1e-5 * rad, "amplitude of x at mu %g: %.9g vs "
               "sqrt(mu) %.9g", mu, p[k]->amplitude[0], rad);
@@ -177,9 +177,9 @@ static void test_subcritical(void)
     if (nl == 1) {
         CHECK(fabs(p[0]->par[0] + 0.25) < 1e-6, "fold at mu = %.9g, closed form -1/4",
               p[0]->par[0]);
-        /* AUTO locates the fold in mu; along the branch mu is flat there, so the amplitude of
-         * the located point converges as the square root of EPSS */
-        CHECK(fabs(p[0]->amplitude[0] - sqrt(0.5)) < 1e-3, "fold amplitude %.9g vs sqrt(1/2)",
+        /* AUTO locates the fold in mu, flat along the branch there: the located point's
+         * amplitude converges as the square root of EPSS */
+        CHECK(fabs(p[0]->amplitude[0] - sqrt(0.5)) < 1e-5, "fold amplitude %.9g vs sqrt(1/2)",
               p[0]->amplitude[0]);
     }
     /* mu = -0.1: the inner (unstable) and outer (stable) cycles; mu = 0.1: the outer only */

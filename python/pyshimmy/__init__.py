@@ -8,12 +8,13 @@ the same numbers as the `shimmy` command, to the last digit.
     Model, Simulation   the steppable touchdown (inputs V and N, save and restore)
     sweep         parameter studies over touchdowns (parallel, resumable)
     stability, eigenvalues   classical shimmy stability (non-holonomic tyre)
+    bifurcation   limit cycles and bifurcations by continuation with AUTO-07p
     export_fmu    the gear as an FMI 2.0 FMU (Model Exchange, Co-Simulation)
     ShimmyError, ConfigError   the library's errors
 """
 from ._core import ConfigError, ShimmyError, lib
-from .analyses import (MODES, StabilityMap, StabilityResult, SweepResult, eigenvalues,
-                       stability, sweep)
+from .analyses import (MODES, BifurcationResult, StabilityMap, StabilityResult, SweepResult,
+                       bifurcation, eigenvalues, stability, sweep)
 from .config import Config, Key, export_fmu, keys
 from .friction import METHODS, PRESSURES, LimitSurface, Resultants, Spot
 from .simulation import COLUMNS, STATE, SUMMARY_KEYS, Model, Result, Simulation, simulate
@@ -21,7 +22,8 @@ from .simulation import COLUMNS, STATE, SUMMARY_KEYS, Model, Result, Simulation,
 __all__ = ["Config", "Key", "keys", "export_fmu", "Spot", "Resultants", "LimitSurface", "METHODS",
            "PRESSURES", "simulate", "Result", "Model", "Simulation", "COLUMNS", "STATE",
            "SUMMARY_KEYS", "sweep", "SweepResult", "stability", "eigenvalues",
-           "StabilityResult", "StabilityMap", "MODES", "ShimmyError", "ConfigError",
+           "StabilityResult", "StabilityMap", "MODES", "bifurcation", "BifurcationResult",
+           "ShimmyError", "ConfigError",
            "library_version"]
 
 __version__ = "%d.%d.%d" % (lib.SHIMMY_VERSION_NUMBER // 10000,

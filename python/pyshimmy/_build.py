@@ -91,6 +91,7 @@ typedef struct { shimmy_spot spot; shimmy_friction_method method; shimmy_load_ki
 typedef struct {
     shimmy_contact_config contact;
     int has_contact, has_gear, has_run, has_tyre;
+    int has_nosegear, has_normal_form;
     char source[...];
     ...;
 } shimmy_config;
@@ -313,6 +314,91 @@ int shimmy_write_stability_files(const char *dir, const shimmy_config *cfg,
 int shimmy_write_stability_plots(const char *dir, const shimmy_config *cfg,
                                  const shimmy_stability *res, const shimmy_stability_map *map,
                                  shimmy_error *err);
+
+/* the bifurcation analysis (its value given: the arrays below are sized by it, and the
+ * compiler checks it against the header's) */
+#define SHIMMY_FIELD_MAX 8
+#define SHIMMY_FIELD_CLASSICAL ...
+#define SHIMMY_FIELD_FRICTION ...
+#define SHIMMY_FIELD_NOSEGEAR ...
+#define SHIMMY_FIELD_NORMAL_FORM ...
+#define SHIMMY_BRANCH_EQUILIBRIA ...
+#define SHIMMY_BRANCH_CYCLES ...
+#define SHIMMY_BRANCH_HOPF ...
+#define SHIMMY_BRANCH_FOLD ...
+#define SHIMMY_POINT_REGULAR ...
+#define SHIMMY_POINT_BP ...
+#define SHIMMY_POINT_LP ...
+#define SHIMMY_POINT_HB ...
+#define SHIMMY_POINT_UZ ...
+#define SHIMMY_POINT_LPC ...
+#define SHIMMY_POINT_BPC ...
+#define SHIMMY_POINT_PD ...
+#define SHIMMY_POINT_TR ...
+#define SHIMMY_POINT_EP ...
+#define SHIMMY_POINT_MX ...
+const char *shimmy_field_model_name(int model);
+int shimmy_field_model_parse(const char *name, int *model, shimmy_error *err);
+const char *shimmy_branch_kind_name(int kind);
+const char *shimmy_point_type_name(int type);
+typedef struct {
+    int branch;
+    int label;
+    int type;
+    int stable;
+    double par[2];
+    double period;
+    double norm;
+    double state[SHIMMY_FIELD_MAX];
+    double amplitude[SHIMMY_FIELD_MAX];
+    double multiplier_re[SHIMMY_FIELD_MAX], multiplier_im[SHIMMY_FIELD_MAX];
+} shimmy_bif_point;
+typedef struct {
+    int kind;
+    int from_point;
+    size_t first, count;
+    int ended;
+    char message[256];
+} shimmy_bif_branch;
+typedef struct {
+    int model, n;
+    char state_names[SHIMMY_FIELD_MAX][24];
+    char param[2][64];
+    double range[2][2];
+    size_t npoints, nbranches;
+    shimmy_bif_point *points;
+    shimmy_bif_branch *branches;
+    double auto_seconds;
+    int grid_n1, grid_n2;
+    double *grid_p1, *grid_p2, *grid_max_real;
+} shimmy_bifurcation;
+typedef int (*shimmy_bif_progress_fn)(void *user, int done, int total);
+typedef struct {
+    int model;
+    char param[2][64];
+    double start[2], stop[2];
+    int cycles;
+    int max_hopf;
+    int ntst, ncol, nmx, itmx, itnw, nwtn, iad;
+    double ds, dsmin, dsmax, epsl, epsu, epss;
+    double max_period;
+    int nat;
+    double at[8];
+    double timeout;
+    shimmy_bif_progress_fn progress;
+    void *progress_user;
+} shimmy_bif_options;
+void shimmy_bif_options_default(shimmy_bif_options *opt);
+int shimmy_bif_options_set(shimmy_bif_options *opt, const char *assignment, shimmy_error *err);
+int shimmy_bifurcation_run(const char *config_path, const char *const *sets, int nsets,
+                           const shimmy_bif_options *opt, shimmy_bifurcation *out,
+                           shimmy_error *err);
+void shimmy_bifurcation_free(shimmy_bifurcation *res);
+const char *shimmy_auto_program(void);
+int shimmy_write_bifurcation_files(const char *dir, const shimmy_bifurcation *res,
+                                   const char *config, const char *command, shimmy_error *err);
+int shimmy_write_bifurcation_plots(const char *dir, const shimmy_bifurcation *res,
+                                   const char *title, shimmy_error *err);
 
 /* the package's own C (below): Ctrl-C during long calls, samples collected without Python */
 int pyshimmy_interrupt_begin(void);

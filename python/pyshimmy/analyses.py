@@ -1,6 +1,9 @@
-"""pyshimmy.sweep and pyshimmy.stability: the parameter studies and the classical shimmy
-analysis of `shimmy sweep` and `shimmy stability`, with their semantics and files."""
+"""pyshimmy.sweep, pyshimmy.stability and pyshimmy.bifurcation: the parameter studies, the
+classical shimmy analysis and the continuation with AUTO-07p of `shimmy sweep`, `shimmy
+stability` and `shimmy bifurcation`, with their semantics and files."""
 import csv
+import math
+import numbers
 import os
 import sys
 import tempfile
@@ -11,7 +14,7 @@ from ._core import check, ffi, interruptible, lib, new_error
 from .simulation import as_config
 
 __all__ = ["sweep", "SweepResult", "stability", "eigenvalues", "StabilityResult",
-           "StabilityMap", "MODES"]
+           "StabilityMap", "MODES", "bifurcation", "BifurcationResult"]
 
 MODES = ("x", "y", "gamma", "tyre")
 
@@ -260,3 +263,248 @@ def eigenvalues(config=None, V=None, *, overrides=None):
             "mode": [MODES[x.mode] for x in e]}
 
 
+
+
+def _name(p):
+    return ffi.string(p).decode() if p != ffi.NULL else ""
+
+
+def _json_number(v):
+    """A number as bifurcation.json holds it: None (null) where it is not finite."""
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def _point_dtype():
+    """shimmy_bif_point as a NumPy record, its fields where the compiler put them."""
+    t, m = "shimmy_bif_point", lib.SHIMMY_FIELD_MAX
+    fields = [("branch", np.intc), ("label", np.intc), ("type", np.intc), ("stable", np.intc),
+              ("par", (np.float64, (2,))), ("period", np.float64), ("norm", np.float64),
+              ("state", (np.float64, (m,))), ("amplitude", (np.float64, (m,))),
+              ("multiplier_re", (np.float64, (m,))), ("multiplier_im", (np.float64, (m,)))]
+    return np.dtype({"names": [f for f, _ in fields], "formats": [x for _, x in fields],
+                     "offsets": [ffi.offsetof(t, f) for f, _ in fields],
+                     "itemsize": ffi.sizeof(t)})
+
+
+_POINT = _point_dtype()
+
+
+def _doubles(p, n):
+    if n == 0:
+        return np.zeros(0)
+    return np.frombuffer(ffi.buffer(p, n * 8), dtype=np.float64).copy()
+
+
+class BifurcationResult:
+    """A continuation (docs/bifurcation.md): `model`, `parameters` (p1 and, if given, p2),
+    `range` (p1's (start, stop), p2's (lo, hi)), `states` (names), `config`. Per point, in the
+    order of bifurcation.csv: `branch` (index into `branches`), `kind` ("equilibria",
+    "cycles", "hopf_curve", "fold_curve"), `type` ("HB", "LP", "UZ", ...; "" for a regular
+    point), `stable` (1, 0; -1 on the curves), `p1`, `p2` (NaN without p2), `period` (s, NaN
+    for steady states), `norm` (AUTO's L2 norm), `state` (points x states: the steady state,
+    or a cycle's mean), `amplitude` ((max - min)/2 over a cycle, 0 for steady states) and
+    `multipliers` (complex: the eigenvalues of the Jacobian at a steady state, 1/s, the
+    Floquet multipliers of a cycle; NaN where not known). `branches`:
+    dicts kind, from_point, first, count, ended, message; `special_points()`: those of
+    bifurcation.json; `grid`: with p2, dict p1, p2, max_real (p1 x p2, NaN where there is no
+    steady state), else None; `auto_seconds`: the wall time of AUTO's runs."""
+
+    def __init__(self, res):
+        n, count = res.n, res.npoints
+        self.model = _name(lib.shimmy_field_model_name(res.model))
+        self.parameters = [ffi.string(res.param[k]).decode() for k in range(2)]
+        if not self.parameters[1]:
+            self.parameters = self.parameters[:1]
+        self.states = [ffi.string(res.state_names[i]).decode() for i in range(n)]
+        self.range = tuple((res.range[k][0], res.range[k][1]) for k in range(len(self.parameters)))
+        self.branches = [{"kind": _name(lib.shimmy_branch_kind_name(b.kind)),
+                          "from_point": b.from_point, "first": b.first, "count": b.count,
+                          "ended": bool(b.ended),
+                          "message": ffi.string(b.message).decode("utf-8", "replace")}
+                         for b in (res.branches[k] for k in range(res.nbranches))]
+        if count:
+            pts = np.frombuffer(ffi.buffer(res.points, count * _POINT.itemsize),
+                                dtype=_POINT).copy()
+        else:
+            pts = np.zeros(0, dtype=_POINT)
+        self.branch = pts["branch"].astype(np.int64)
+        self.kind = [self.branches[b]["kind"] for b in self.branch]
+        self._codes = pts["type"].astype(np.int64)
+        names = {c: _name(lib.shimmy_point_type_name(int(c))) for c in set(self._codes.tolist())}
+        self.type = [names[c] for c in self._codes.tolist()]
+        self.stable = pts["stable"].astype(np.int64)
+        self.p1, self.p2 = pts["par"][:, 0].copy(), pts["par"][:, 1].copy()
+        self.period, self.norm = pts["period"].copy(), pts["norm"].copy()
+        self.state = pts["state"][:, :n].copy()
+        self.amplitude = pts["amplitude"][:, :n].copy()
+        self.multipliers = np.empty((count, n), dtype=np.complex128)
+        self.multipliers.real = pts["multiplier_re"][:, :n]  # apart: re + 1j im would turn
+        self.multipliers.imag = pts["multiplier_im"][:, :n]  # -0.0 into 0.0 and NaN im into re
+        self.grid = None
+        if res.grid_n1 > 0:
+            n1, n2 = res.grid_n1, res.grid_n2
+            self.grid = {"p1": _doubles(res.grid_p1, n1), "p2": _doubles(res.grid_p2, n2),
+                         "max_real": _doubles(res.grid_max_real, n1 * n2).reshape(n1, n2)}
+        self.auto_seconds = res.auto_seconds
+
+    def __len__(self):
+        return len(self.p1)
+
+    def _point(self, k):
+        cycles = self.kind[k] == "cycles"
+        period = float(self.period[k])
+        d = {"type": self.type[k], "branch": int(self.branch[k]), "kind": self.kind[k],
+             self.parameters[0]: _json_number(self.p1[k])}
+        if len(self.parameters) > 1:
+            d[self.parameters[1]] = _json_number(self.p2[k])
+        d["period"] = _json_number(period)
+        d["frequency_hz"] = _json_number(1 / period if period > 0 else math.nan)
+        if self.stable[k] >= 0:
+            d["stable"] = bool(self.stable[k])
+        d["mean" if cycles else "state"] = {s: _json_number(v)
+                                            for s, v in zip(self.states, self.state[k])}
+        if cycles:
+            d["amplitude"] = {s: _json_number(v) for s, v in zip(self.states, self.amplitude[k])}
+        d["floquet_multipliers" if cycles else "eigenvalues"] = [
+            [_json_number(z.real), _json_number(z.imag)] for z in self.multipliers[k]
+            if not math.isnan(z.real)]
+        return d
+
+    def special_points(self):
+        """The special points as bifurcation.json lists them: dicts of type, branch, kind, the
+        parameters by name, period, frequency_hz, stable (not on the curves), state (steady
+        states) or mean and amplitude (cycles) by state, eigenvalues or floquet_multipliers as
+        [re, im] pairs; None where the file has null. A curve's first point, which repeats
+        the point it starts from, is left out."""
+        out = []
+        for k, code in enumerate(self._codes.tolist()):
+            first = k == self.branches[self.branch[k]]["first"]
+            if code != lib.SHIMMY_POINT_REGULAR and not (first and code == lib.SHIMMY_POINT_EP):
+                out.append(self._point(k))
+        return out
+
+    def __repr__(self):
+        special = [t for t in self.type if t and t != "EP"]
+        return "BifurcationResult(%s over %s: %d branches, %d points, %d special)" % (
+            self.model, " and ".join(self.parameters), len(self.branches), len(self), len(special))
+
+
+_KEY_MAX = dict(ffi.typeof("shimmy_bif_options").fields)["param"].type.item.length  # 64
+
+
+def _range(what, spec):
+    """(key, a, b) from "section.key=A:B" (the CLI's form) or (key, a, b)."""
+    from .config import resolve_key
+    expected = "%s %r: expected \"SECTION.KEY=START:STOP\" or (\"section.key\", start, stop)" % (
+        what, spec)
+    try:
+        if isinstance(spec, str):
+            key, eq, rest = spec.partition("=")
+            a, colon, b = rest.partition(":")
+            if not (eq and colon):
+                raise ValueError
+        else:
+            key, a, b = spec
+        key, a, b = resolve_key(key), float(a), float(b)
+    except (TypeError, ValueError):
+        raise ValueError(expected) from None
+    if not key or len(key.encode()) >= _KEY_MAX:
+        raise ValueError(expected)
+    return key, a, b
+
+
+def _config_file(cfg):
+    """What shimmy_bifurcation_run loads: (path or None for RG-1, a temporary file to remove
+    after). A Config from a file passes its path while the file still holds what was read; a
+    Config from text (or whose file changed since) is written to a temporary file."""
+    if cfg._path is not None:
+        try:
+            with open(cfg._path, "rb") as f:
+                if f.read() == cfg._text:
+                    return cfg._path, None
+        except OSError:
+            pass
+    elif cfg._text == ffi.string(lib.shimmy_config_rg1_text()):
+        return None, None
+    fd, tmp = tempfile.mkstemp(prefix="pyshimmy-bifurcation-", suffix=".ini")
+    with os.fdopen(fd, "wb") as f:
+        f.write(cfg._text)
+    return tmp, tmp
+
+
+def bifurcation(config=None, param=None, param2=None, *, model=None, auto=None, at=None,
+                cycles=True, max_hopf=4, max_period=1000.0, timeout=600.0, overrides=None,
+                out=None, plots=True):
+    """`shimmy bifurcation`: continuation with AUTO-07p (docs/bifurcation.md). The steady
+    states along param = ("section.key", start, stop) or "section.key=START:STOP" from the
+    one at start, with their stability and Hopf (HB), fold (LP) and branch (BP) points; with
+    cycles, the periodic orbits from each of the first max_hopf Hopf points; with param2 =
+    (key, lo, hi) or "key=LO:HI", the Hopf and fold points continued in both parameters and
+    the steady state's stability on a grid. model: "classical", "friction", "nosegear" or
+    "normal_form" (default: the one the configuration describes; RG-1 needs one). auto:
+    AUTO's constants, {"NTST": 60} or ["NTST=60"]; at: up to 8 values of p1 where every branch
+    gets a point (UZ); max_period (s) ends a cycle branch, timeout (s) a run of AUTO. out:
+    write the CLI's files there (bifurcation.csv, bifurcation.json, bifurcation_grid.csv and,
+    with plots, the PNGs). Returns a BifurcationResult; Ctrl-C stops it between AUTO's runs."""
+    if param is None:
+        raise TypeError("bifurcation: param is missing: expected (\"section.key\", start, stop) "
+                        "or \"section.key=START:STOP\"")
+    cfg = as_config(config, overrides)
+    err = new_error()
+    opt = ffi.new("shimmy_bif_options *")
+    lib.shimmy_bif_options_default(opt)
+    key, opt.start[0], opt.stop[0] = _range("param", param)
+    opt.param[0] = key.encode()
+    if param2 is not None:
+        key, lo, hi = _range("param2", param2)
+        opt.param[1] = key.encode()
+        opt.start[1], opt.stop[1] = min(lo, hi), max(lo, hi)
+    if model is not None:
+        code = ffi.new("int *")
+        check(lib.shimmy_field_model_parse(str(model).encode(), code, err), err)
+        opt.model = code[0]
+    if auto:
+        from .config import format_value
+        items = [auto] if isinstance(auto, str) else (
+            ["%s=%s" % (k, format_value(v)) for k, v in auto.items()]
+            if isinstance(auto, dict) else list(auto))
+        for a in items:
+            check(lib.shimmy_bif_options_set(opt, a.encode(), err), err)
+    if at is not None:
+        values = [at] if isinstance(at, numbers.Real) else list(at)
+        if len(values) > 8:
+            raise ValueError("at: %d values: expected up to 8 numbers" % len(values))
+        opt.nat = len(values)
+        for i, v in enumerate(values):
+            opt.at[i] = float(v)
+    opt.cycles = 1 if cycles else 0
+    opt.max_hopf = int(max_hopf)
+    opt.max_period, opt.timeout = float(max_period), float(timeout)
+    path, tmp = _config_file(cfg)
+    texts = [ffi.new("char[]", s.encode()) for s in cfg._sets]
+    sets = ffi.new("const char *[]", texts) if texts else ffi.NULL
+    res = ffi.new("shimmy_bifurcation *")
+    try:
+        with interruptible() as polling:
+            if polling:
+                opt.progress = ffi.addressof(lib, "pyshimmy_map_progress_stop")
+            status = lib.shimmy_bifurcation_run(os.fsencode(path) if path else ffi.NULL, sets,
+                                                len(texts), opt, res, err)
+        check(status, err)
+        if out is not None:
+            d = os.fsencode(out)
+            # the file the analysis is of, as the CLI names it (a Config from text: its name)
+            name = cfg._path if cfg._path is not None else (None if path is None else cfg.source)
+            check(lib.shimmy_mkdir_p(d, err), err)
+            check(lib.shimmy_write_bifurcation_files(d, res, os.fsencode(name) if name else
+                                                     ffi.NULL, ffi.NULL, err), err)
+            if plots:
+                check(lib.shimmy_write_bifurcation_plots(d, res, ffi.NULL, err), err)
+        result = BifurcationResult(res)
+        result.config = cfg
+    finally:
+        lib.shimmy_bifurcation_free(res)
+        if tmp:
+            os.unlink(tmp)
+    return result

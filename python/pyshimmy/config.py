@@ -153,10 +153,12 @@ class Config:
 
     @property
     def sections(self):
-        """The sections it has, of contact, gear, run, tyre."""
+        """The sections it has, of contact, gear, run, tyre, nosegear, normal_form."""
         c = self._cfg
         return tuple(s for s, has in (("contact", c.has_contact), ("gear", c.has_gear),
-                                      ("run", c.has_run), ("tyre", c.has_tyre)) if has)
+                                      ("run", c.has_run), ("tyre", c.has_tyre),
+                                      ("nosegear", c.has_nosegear),
+                                      ("normal_form", c.has_normal_form)) if has)
 
     @property
     def fingerprint(self):
