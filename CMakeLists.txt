@@ -165,8 +165,7 @@ add_executable(shimmy_auto ${CMAKE_SOURCE_DIR}/auto/shimmy_auto.c)
 set_target_properties(shimmy_auto PROPERTIES OUTPUT_NAME shimmy-auto)
 # auto_f2c.h declares the user functions without prototypes, as AUTO's C interface does
 target_compile_options(shimmy_auto PRIVATE -Wno-strict-prototypes -Wno-missing-prototypes)
-target_include_directories(shimmy_auto SYSTEM PRIVATE ${SHIMMY_AUTO_INCLUDE_DIR}
-                           $<TARGET_PROPERTY:PkgConfig::INIH,INTERFACE_INCLUDE_DIRECTORIES>)
+target_include_directories(shimmy_auto SYSTEM PRIVATE ${SHIMMY_AUTO_INCLUDE_DIR})
 target_link_libraries(shimmy_auto PRIVATE shimmy ${SHIMMY_AUTO_OBJECTS}
                       ${SHIMMY_AUTO_DIR}/lib/libauto_c.a ${SHIMMY_GFORTRAN})
 

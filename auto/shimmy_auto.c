@@ -4,8 +4,6 @@
  * runs this program in its private directory (docs/bifurcation.md). */
 #include <auto_f2c.h>
 
-#include <ini.h>
-
 #include "shimmy.h"
 
 enum { MAX_SETS = 256 };
@@ -24,14 +22,14 @@ static shimmy_field *field;
 static double field_s[2], field_origin[2], field_span[2] = {1, 1};
 static int failures;
 
-static int problem_key(void *user, const char *section, const char *name, const char *value)
+static int problem_key(problem *p, const char *name, const char *value)
 {
-    problem *p = user;
-    (void)section;
     if (strcmp(name, "config") == 0) {
         snprintf(p->config, sizeof p->config, "%s", value);
         p->has_config = *value != 0;
-    } else if (strcmp(name, "set") == 0 && p->nsets < MAX_SETS) {
+    } else if (strcmp(name, "set") == 0) {
+        if (p->nsets == MAX_SETS)
+            return 0;
         p->sets[p->nsets++] = strdup(value);
     } else if (strcmp(name, "model") == 0) {
         snprintf(p->model, sizeof p->model, "%s", value);
@@ -49,6 +47,28 @@ static int problem_key(void *user, const char *section, const char *name, const 
     return 1;
 }
 
+/* problem.ini: "name = value" lines, of any length (a path, a table's override). */
+static int read_problem(problem *p)
+{
+    FILE *f = fopen("problem.ini", "r");
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t n;
+    int ok = f != NULL;
+    while (ok && (n = getline(&line, &cap, f)) > 0) {
+        line[strcspn(line, "\n")] = 0;
+        char *eq = strstr(line, " = ");
+        if (!eq)
+            continue;
+        *eq = 0;
+        ok = problem_key(p, line, eq + 3);
+    }
+    free(line);
+    if (f)
+        fclose(f);
+    return ok;
+}
+
 /* The field of problem.ini, made once; the program ends with a message if it cannot be. */
 static shimmy_field *the_field(void)
 {
@@ -58,9 +78,9 @@ static shimmy_field *the_field(void)
     memset(&p, 0, sizeof p);
     shimmy_config cfg;
     shimmy_error err = {0};
-    int model = 0, rc = ini_parse("problem.ini", problem_key, &p) != 0
-                            ? shimmy_error_set(&err, SHIMMY_EIO, "problem.ini: cannot be read")
-                            : SHIMMY_OK;
+    int model = 0, rc = !read_problem(&p) ? shimmy_error_set(&err, SHIMMY_EIO, "problem.ini: "
+                                                             "cannot be read")
+                                          : SHIMMY_OK;
     if (!rc)
         rc = p.has_config ? shimmy_config_load(p.config, 0, &cfg, &err)
                           : shimmy_config_rg1(&cfg, &err);

@@ -167,7 +167,9 @@ int cmd_bifurcation(int argc, char **argv)
         return rc;
     if (max_hopf && (rc = parse_number("--max-hopf", max_hopf, 0, &v)))
         return rc;
-    o.max_hopf = max_hopf ? (int)fmin(v, 1000) : o.max_hopf;
+    if (max_hopf && (v != floor(v) || v > 1000))
+        return cli_usage_error(cmd, "--max-hopf '%s': expected a whole number 0..1000", max_hopf);
+    o.max_hopf = max_hopf ? (int)v : o.max_hopf;
     if ((max_period && (rc = parse_number("--max-period", max_period, 1e-9, &o.max_period))) ||
         (timeout && (rc = parse_number("--timeout", timeout, 1e-3, &o.timeout))))
         return rc;

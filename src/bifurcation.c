@@ -105,6 +105,24 @@ int shimmy_bif_options_set(shimmy_bif_options *o, const char *assignment, shimmy
                             name);
 }
 
+int bif_options_check(const shimmy_bif_options *o, shimmy_error *err)
+{
+    /* each constant as its text through the setter: one place holds the ranges */
+    const char *names[] = {"NTST", "NCOL", "NMX", "ITMX", "ITNW", "NWTN", "IAD",
+                           "DS", "DSMIN", "DSMAX", "EPSL", "EPSU", "EPSS"};
+    const double values[] = {o->ntst, o->ncol, o->nmx, o->itmx, o->itnw, o->nwtn, o->iad,
+                             o->ds, o->dsmin, o->dsmax, o->epsl, o->epsu, o->epss};
+    shimmy_bif_options scratch = *o;
+    for (int i = 0; i < 13; i++) {
+        char text[64];
+        snprintf(text, sizeof text, "%s=%.17g", names[i], values[i]);
+        int rc = shimmy_bif_options_set(&scratch, text, err);
+        if (rc)
+            return rc;
+    }
+    return SHIMMY_OK;
+}
+
 void shimmy_bifurcation_free(shimmy_bifurcation *res)
 {
     free(res->points);

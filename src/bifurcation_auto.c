@@ -96,24 +96,49 @@ int auto_write_constants(const char *dir, const auto_run *r, const shimmy_bif_op
     return SHIMMY_OK;
 }
 
+extern char **environ;
+
+/* The environment of the program: ours with OMP_NUM_THREADS=1 (AUTO's OpenMP threads would
+ * call the one field at once). Made before the fork: the child only opens and execs. */
+static char **program_environment(void)
+{
+    size_t n = 0;
+    while (environ[n])
+        n++;
+    char **env = malloc((n + 2) * sizeof *env);
+    if (!env)
+        return NULL;
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        if (strncmp(environ[i], "OMP_NUM_THREADS=", 16) != 0)
+            env[k++] = environ[i];
+    env[k++] = "OMP_NUM_THREADS=1";
+    env[k] = NULL;
+    return env;
+}
+
 /* Start the program in dir with its output into dir/auto.log; -1 if it cannot be started. */
 static pid_t start_program(const char *program, const char *dir)
 {
-    pid_t pid = fork();
-    if (pid != 0)
-        return pid;
     char log[4200];
     snprintf(log, sizeof log, "%s/auto.log", dir);
-    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (fd < 0 || chdir(dir) != 0)
-        _exit(126);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    close(fd);
-    /* AUTO's OpenMP threads would call the field at once: one field, one thread */
-    setenv("OMP_NUM_THREADS", "1", 1);
-    execl(program, program, (char *)NULL);
-    _exit(127);
+    char **env = program_environment();
+    if (!env)
+        return -1;
+    char *const argv[] = {(char *)program, NULL};
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        if (fd < 0 || chdir(dir) != 0)
+            _exit(126);
+        dup2(fd, 1);
+        dup2(fd, 2);
+        close(fd);
+        execve(program, argv, env);
+        _exit(127);
+    }
+    free(env);
+    return pid;
 }
 
 /* Wait for pid up to timeout s; kill it then. *status gets its wait status. */

@@ -30,6 +30,11 @@ typedef struct {
     char log_tail[200];     /* the last line the program wrote to its log */
 } auto_result;
 
+/* ---- bifurcation.c ---- */
+
+/* AUTO's constants of o within their ranges (those shimmy_bif_options_set takes). */
+int bif_options_check(const shimmy_bif_options *o, shimmy_error *err);
+
 /* ---- bifurcation_auto.c ---- */
 
 /* A private directory for one analysis under $TMPDIR (or /tmp): path gets it. */

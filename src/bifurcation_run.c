@@ -28,13 +28,15 @@ typedef struct {
 
 static int write_problem(const analysis *a, const char *dir, shimmy_error *err)
 {
-    char path[4400], real[PATH_MAX];
+    char path[4400], real[PATH_MAX] = "";
+    /* the program runs elsewhere: the configuration by its absolute path ("": RG-1) */
+    if (a->config_path && !realpath(a->config_path, real))
+        return shimmy_error_set(err, SHIMMY_EIO, "%s: %s", a->config_path, strerror(errno));
     snprintf(path, sizeof path, "%s/problem.ini", dir);
     FILE *f = fopen(path, "w");
     if (!f)
         return shimmy_error_set(err, SHIMMY_EIO, "%s: %s", path, strerror(errno));
-    /* the program runs elsewhere: the configuration by its absolute path */
-    fprintf(f, "config = %s\n", a->config_path && realpath(a->config_path, real) ? real : "");
+    fprintf(f, "config = %s\n", real);
     for (int i = 0; i < a->nsets; i++)
         fprintf(f, "set = %s\n", a->sets[i]);
     fprintf(f, "model = %s\nparam1 = %s\nparam2 = %s\nstart1 = %.17g\nstart2 = %.17g\n",
@@ -270,13 +272,16 @@ static int check_options(const shimmy_bif_options *o, shimmy_error *err)
                             o->start[1] < o->stop[1]))
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s bounds %g..%g: expected LO < HI, both "
                                 "finite", o->param[1], o->start[1], o->stop[1]);
+    if (o->nat < 0 || o->nat > 8)
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%d points of p1: expected at most 8",
+                                o->nat);
     for (int i = 0; i < o->nat; i++)
         if (!isfinite(o->at[i]))
             return shimmy_error_set(err, SHIMMY_EINVAL, "point %d of p1 %g: expected a finite "
                                     "value", i, o->at[i]);
-    if (o->nat < 0 || o->nat > 8)
-        return shimmy_error_set(err, SHIMMY_EINVAL, "%d points of p1: expected at most 8",
-                                o->nat);
+    int rc = bif_options_check(o, err);
+    if (rc)
+        return rc;
     if (!(o->timeout > 0) || !(o->max_period > 0) || o->max_hopf < 0)
         return shimmy_error_set(err, SHIMMY_EINVAL, "timeout %g s, max_period %g s, max_hopf %d: "
                                 "expected positive limits", o->timeout, o->max_period,
@@ -318,10 +323,11 @@ static int prepare(analysis *a, shimmy_error *err)
                                 "within its bounds %g..%g (the curves start there)", o->param[1],
                                 par[1], o->start[1], o->stop[1]);
     par[0] = o->start[0];
-    rc = shimmy_field_equilibrium(a->field, par, u, err);
+    shimmy_error inner = {0};
+    rc = shimmy_field_equilibrium(a->field, par, u, &inner);
     if (rc)
         return shimmy_error_set(err, rc, "at the start %s = %g: %s", o->param[0], o->start[0],
-                                err ? err->message : "no steady state");
+                                inner.message);
     return SHIMMY_OK;
 }
 
@@ -391,6 +397,8 @@ int shimmy_bifurcation_run(const char *config_path, const char *const *sets, int
     analysis a = {.opt = opt, .config_path = config_path, .sets = sets, .nsets = nsets,
                   .res = out};
     int rc = check_options(opt, err);
+    if (!rc && (nsets < 0 || nsets > 256)) /* what problem.ini carries to the AUTO program */
+        rc = shimmy_error_set(err, SHIMMY_EINVAL, "%d overrides: expected at most 256", nsets);
     char program[PATH_MAX];
     if (!rc && (a.program = shimmy_auto_program()) && realpath(a.program, program))
         a.program = program; /* it runs in another directory */

@@ -105,7 +105,6 @@ int shimmy_field_make(const shimmy_config *cfg, int model, const char *p1, const
         shimmy_field_delete(f);
         return rc;
     }
-    f->built = 1;
     *out = f;
     return SHIMMY_OK;
 }
@@ -137,7 +136,8 @@ void shimmy_field_parameters(const shimmy_field *field, double par[2])
 /* A change the model refused: back to the values it held, and its model made of them. */
 static int roll_back(shimmy_field *f, const shimmy_config *cfg, const double held[2], int rc)
 {
-    f->cfg = *cfg;
+    if (cfg != &f->cfg)
+        f->cfg = *cfg;
     f->pcur[0] = held[0], f->pcur[1] = held[1];
     if (f->rebuild)
         f->rebuild(f, NULL);
@@ -149,35 +149,32 @@ static int roll_back(shimmy_field *f, const shimmy_config *cfg, const double hel
 
 int field_apply(shimmy_field *f, const double par[2], shimmy_error *err)
 {
-    int generic = 0, rc = SHIMMY_OK;
+    int rc = SHIMMY_OK;
     double held[2] = {f->pcur[0], f->pcur[1]};
-    int changes = 0;
-    for (int k = 0; k < f->np; k++)
-        changes += par[k] != f->pcur[k];
-    if (!changes)
-        return SHIMMY_OK;
-    shimmy_config *saved = malloc(sizeof *saved); /* to undo a refused change */
-    if (!saved)
-        return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
-    *saved = f->cfg;
-    for (int k = 0; k < f->np; k++) {
+    shimmy_config *saved = NULL; /* to undo a refused change of a configuration key */
+    for (int k = 0; k < f->np && !rc; k++) {
         if (par[k] == f->pcur[k])
             continue;
-        if (!isfinite(par[k]))
+        if (!isfinite(par[k])) {
             rc = shimmy_error_set(err, SHIMMY_EINVAL, "parameter %s = %g: expected a finite "
                                   "value", f->pname[k], par[k]);
-        else if (f->native[k])
+        } else if (f->native[k]) {
             rc = f->apply(f, k, par[k], err);
-        else
-            rc = shimmy_config_set_number(&f->cfg, f->pname[k], par[k], err), generic = 1;
-        if (rc)
-            break;
-        f->pcur[k] = par[k];
+        } else {
+            if (!saved) {
+                if (!(saved = malloc(sizeof *saved)))
+                    return shimmy_error_set(err, SHIMMY_ENOMEM, "out of memory");
+                *saved = f->cfg;
+            }
+            rc = shimmy_config_set_number(&f->cfg, f->pname[k], par[k], err);
+        }
+        if (!rc)
+            f->pcur[k] = par[k];
     }
-    if (!rc && generic && f->rebuild)
+    if (!rc && saved && f->rebuild)
         rc = f->rebuild(f, err);
     if (rc)
-        roll_back(f, saved, held, rc);
+        roll_back(f, saved ? saved : &f->cfg, held, rc);
     free(saved);
     return rc;
 }
@@ -275,7 +272,8 @@ static double norm2(int n, const double *r)
 /* One damped Newton step: the full step, halved until the residual falls (a steep law, as
  * friction within delta of zero slip, throws the full step far out). */
 static int newton_step(shimmy_field *f, const double par[2], double *u, double *r, double *J,
-                       const double *scale, double *step, shimmy_error *err)
+                       const double *scale, double *step, double *taken, double *after,
+                       shimmy_error *err)
 {
     const int n = f->n;
     double d[SHIMMY_FIELD_MAX], trial[SHIMMY_FIELD_MAX], rt[SHIMMY_FIELD_MAX];
@@ -284,14 +282,20 @@ static int newton_step(shimmy_field *f, const double par[2], double *u, double *
         return shimmy_error_set(err, SHIMMY_ESOLVER, "%s model at %s = %g: the Jacobian of "
                                 "the steady state is singular", model_names[f->model],
                                 f->pname[0], par[0]);
-    double r0 = norm2(n, r), lambda = 1;
+    double r0 = norm2(n, r), lambda = 1, full = 0, rn = r0;
+    for (int i = 0; i < n; i++)
+        full = fmax(full, fabs(d[i]) / scale[i]);
     for (int half = 0; half < 40; half++, lambda /= 2) {
         for (int i = 0; i < n; i++)
             trial[i] = u[i] - lambda * d[i];
-        if (f->rates(f, trial, rt, err) == SHIMMY_OK && norm2(n, rt) < r0)
+        if (full < 1e-13) /* at the solution already (to rounding): the full step */
+            break;
+        if (f->rates(f, trial, rt, err) == SHIMMY_OK && (rn = norm2(n, rt)) < r0)
             break;
     }
     *step = 0;
+    *taken = lambda;
+    *after = rn;
     for (int i = 0; i < n; i++) {
         *step = fmax(*step, fabs(lambda * d[i]) / scale[i]);
         u[i] = trial[i];
@@ -310,18 +314,26 @@ int shimmy_field_equilibrium(shimmy_field *field, const double par[2], double *u
     field->guess(field, u);
     for (int i = 0; i < n; i++)
         scale[i] = state_scale(u[i]);
+    double first = -1;
     for (int it = 0; it < 100; it++) {
-        double step = 0;
+        double step = 0, taken = 0, after = 0;
         if ((rc = shimmy_field_rates(field, u, par, r, err)) ||
             (rc = shimmy_field_jacobian(field, u, par, J, err)) ||
-            (rc = newton_step(field, par, u, r, J, scale, &step, err)))
+            (rc = newton_step(field, par, u, r, J, scale, &step, &taken, &after, err)))
             return rc;
-        if (step < 1e-13)
+        if (first < 0)
+            first = norm2(n, r);
+        /* converged: a tiny full step (Newton's own region), or a tiny damped one that left
+         * the residual at 1e-8 of the guess's, its floor of rounding (the friction law's
+         * stiff terms cancel in the rates); any other tiny step is a stall */
+        if (step < 1e-13 && (taken == 1 || after <= 1e-16 * first))
             return SHIMMY_OK;
+        if (step < 1e-13)
+            break;
     }
     return shimmy_error_set(err, SHIMMY_ESOLVER, "%s model at %s = %g: Newton's method found no "
-                            "steady state in 100 steps", model_names[field->model],
-                            field->pname[0], par[0]);
+                            "steady state (it stalled, or ran 100 steps)",
+                            model_names[field->model], field->pname[0], par[0]);
 }
 
 int shimmy_field_eigen(shimmy_field *field, const double *u, const double par[2], double *re,

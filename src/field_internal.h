@@ -15,7 +15,6 @@ struct shimmy_field {
     double pcur[2];             /* values the model holds now */
     double pinit[2];            /* and held when it was made */
     double fd_cap[SHIMMY_FIELD_MAX]; /* largest difference step of each state (0: none) */
-    int built;
     const char *names[SHIMMY_FIELD_MAX];
     char namebuf[SHIMMY_FIELD_MAX][24];
     /* the models' data */

@@ -178,7 +178,7 @@ static double saturation(const shimmy_tyre *t, double lambda, double *slope)
         return 0;
     }
     double th = tanh(cl * lambda / Fs);
-    *slope = (1 - th * th) - 1;
+    *slope = -th * th; /* d(excess)/d(lambda) = sech^2 - 1 */
     return Fs / cl * th - lambda;
 }
 

@@ -514,6 +514,12 @@ static void test_failures(void)
     rc = shimmy_bifurcation_run(NULL, NULL, 0, &o, &r, &err);
     CHECK(rc == SHIMMY_EINVAL && strstr(err.message, "--model"), "RG-1 is ambiguous: '%s'",
           err.message);
+    /* constants set in the struct directly are held to the same ranges */
+    options(&o, SHIMMY_FIELD_NOSEGEAR, "nosegear.speed", 1, 50);
+    o.ntst = 1;
+    rc = shimmy_bifurcation_run(path, NULL, 0, &o, &r, &err);
+    CHECK(rc == SHIMMY_EINVAL && strstr(err.message, "NTST"), "NTST = 1 in the struct: '%s'",
+          err.message);
     /* AUTO's constants: their names and ranges */
     shimmy_bif_options_default(&o);
     CHECK(shimmy_bif_options_set(&o, "NTST=60", &err) == SHIMMY_OK && o.ntst == 60, "NTST");
