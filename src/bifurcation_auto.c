@@ -393,8 +393,6 @@ static void read_fort9(const char *dir, auto_result *res)
         if (q && k >= 1 && k <= SHIMMY_FIELD_MAX) {
             q->mult_re[k - 1] = re;
             q->mult_im[k - 1] = im;
-            if (k > q->nmult)
-                q->nmult = k;
         }
     }
     fclose(f);

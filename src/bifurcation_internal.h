@@ -19,7 +19,6 @@ typedef struct {
     double par[2], norm, period;
     int has_solution;
     double mean[SHIMMY_FIELD_MAX], amplitude[SHIMMY_FIELD_MAX], u[SHIMMY_FIELD_MAX];
-    int nmult;
     double mult_re[SHIMMY_FIELD_MAX], mult_im[SHIMMY_FIELD_MAX];
 } auto_point;
 

@@ -147,7 +147,9 @@ static int roll_back(shimmy_field *f, const shimmy_config *cfg, const double hel
     return rc;
 }
 
-int field_apply(shimmy_field *f, const double par[2], shimmy_error *err)
+/* Bring the model to par (native values set, configuration keys applied and the model made
+ * again); a refused value leaves the model as it was. */
+static int field_apply(shimmy_field *f, const double par[2], shimmy_error *err)
 {
     int rc = SHIMMY_OK;
     double held[2] = {f->pcur[0], f->pcur[1]};
@@ -223,7 +225,8 @@ int shimmy_field_jacobian(shimmy_field *field, const double *u, const double par
     return SHIMMY_OK;
 }
 
-int field_solve(int n, double *A, double *b)
+/* Solve the n x n row-major system A x = b in place (partial pivoting); -1 if singular. */
+static int field_solve(int n, double *A, double *b)
 {
     for (int c = 0; c < n; c++) {
         int p = c;

@@ -18,8 +18,9 @@ struct shimmy_field {
     const char *names[SHIMMY_FIELD_MAX];
     char namebuf[SHIMMY_FIELD_MAX][24];
     /* the models' data */
-    stab_model sm;              /* classical: the linear model and A(V) */
-    double A[SHIMMY_FIELD_MAX * SHIMMY_FIELD_MAX];
+    stab_model sm;              /* classical: the linear model, A(V), and the accelerations a */
+    double A[SHIMMY_FIELD_MAX * SHIMMY_FIELD_MAX]; /* unit of saturated deflection adds */
+    double sat_col[3];
     double V, N;                /* classical and friction: speed; friction: normal load */
     shimmy_model *gear_model;   /* friction: the touchdown model and its view */
     shimmy_sim *sim;
@@ -44,13 +45,5 @@ int field_models_param_kind(const shimmy_field *f, const char *name);
 
 /* Free what the model holds (the friction model's simulation). */
 void field_models_free(shimmy_field *f);
-
-/* ---- field.c ---- */
-
-/* Bring the model to par (native values set, generic keys applied and the model rebuilt). */
-int field_apply(shimmy_field *f, const double par[2], shimmy_error *err);
-
-/* Solve the n x n row-major system A x = b in place (partial pivoting); -1 if singular. */
-int field_solve(int n, double *A, double *b);
 
 #endif

@@ -138,6 +138,40 @@ static int plain_apply(shimmy_field *f, int k, double value, shimmy_error *err)
 /* ---------------------------------------------------------------------------------------- */
 /* Classical gear: z' = A(V) z with the elastic side force saturated                       */
 
+/* The saturated deflection's excess over lambda, and its derivative. */
+static double saturation(const shimmy_tyre *t, double lambda, double *slope)
+{
+    double Fs = t->side_force_limit, cl = t->cornering_stiffness / t->relaxation_length;
+    if (!(Fs > 0)) { /* NaN: linear */
+        *slope = 0;
+        return 0;
+    }
+    double th = tanh(cl * lambda / Fs);
+    *slope = -th * th; /* d(excess)/d(lambda) = sech^2 - 1 */
+    return Fs / cl * th - lambda;
+}
+
+/* Column of the generalised accelerations that a unit of saturated-deflection excess adds
+ * (constant for a model: made with it). */
+static void saturation_column(shimmy_field *f)
+{
+    double *col = f->sat_col;
+    const stab_model *sm = &f->sm;
+    const shimmy_tyre *t = &sm->tyre;
+    double cl = t->cornering_stiffness / t->relaxation_length;
+    double dFy = cl, dMz = t->model == SHIMMY_TYRE_SCHLIPPE ? -t->aligning_stiffness /
+                                                              t->relaxation_length
+                                                            : 0.0;
+    const double B[3][2] = {{0, 0}, {1, 0}, {sm->g.e, sm->g.cos_a}};
+    for (int i = 0; i < sm->nq; i++) {
+        col[i] = 0;
+        for (int l = 0; l < sm->nq; l++) {
+            int c = sm->coord[l];
+            col[i] += sm->Minv[i][l] * (B[c][0] * dFy + B[c][1] * dMz);
+        }
+    }
+}
+
 static int classical_rebuild(shimmy_field *f, shimmy_error *err)
 {
     int rc = stab_model_init(&f->sm, &f->cfg, err);
@@ -155,6 +189,7 @@ static int classical_rebuild(shimmy_field *f, shimmy_error *err)
         names[2 * f->sm.nq + 1] = "phi";
     name_states(f, f->sm.n, names);
     stab_matrix(&f->sm, f->V, f->A);
+    saturation_column(f);
     return SHIMMY_OK;
 }
 
@@ -169,38 +204,6 @@ static int classical_apply(shimmy_field *f, int k, double value, shimmy_error *e
     return SHIMMY_OK;
 }
 
-/* The saturated deflection's excess over lambda, and its derivative. */
-static double saturation(const shimmy_tyre *t, double lambda, double *slope)
-{
-    double Fs = t->side_force_limit, cl = t->cornering_stiffness / t->relaxation_length;
-    if (!(Fs > 0)) { /* NaN: linear */
-        *slope = 0;
-        return 0;
-    }
-    double th = tanh(cl * lambda / Fs);
-    *slope = -th * th; /* d(excess)/d(lambda) = sech^2 - 1 */
-    return Fs / cl * th - lambda;
-}
-
-/* Column of the generalised accelerations that a unit of saturated-deflection excess adds. */
-static void saturation_column(const shimmy_field *f, double col[3])
-{
-    const stab_model *sm = &f->sm;
-    const shimmy_tyre *t = &sm->tyre;
-    double cl = t->cornering_stiffness / t->relaxation_length;
-    double dFy = cl, dMz = t->model == SHIMMY_TYRE_SCHLIPPE ? -t->aligning_stiffness /
-                                                              t->relaxation_length
-                                                            : 0.0;
-    const double B[3][2] = {{0, 0}, {1, 0}, {sm->g.e, sm->g.cos_a}};
-    for (int i = 0; i < sm->nq; i++) {
-        col[i] = 0;
-        for (int l = 0; l < sm->nq; l++) {
-            int c = sm->coord[l];
-            col[i] += sm->Minv[i][l] * (B[c][0] * dFy + B[c][1] * dMz);
-        }
-    }
-}
-
 static int classical_rates(shimmy_field *f, const double *u, double *du, shimmy_error *err)
 {
     (void)err;
@@ -211,12 +214,9 @@ static int classical_rates(shimmy_field *f, const double *u, double *du, shimmy_
             s += f->A[i * n + j] * u[j];
         du[i] = s;
     }
-    double slope, excess = saturation(&f->sm.tyre, u[2 * nq + STAB_LAMBDA], &slope), col[3];
-    if (excess != 0) {
-        saturation_column(f, col);
-        for (int i = 0; i < nq; i++)
-            du[nq + i] += col[i] * excess;
-    }
+    double slope, excess = saturation(&f->sm.tyre, u[2 * nq + STAB_LAMBDA], &slope);
+    for (int i = 0; excess != 0 && i < nq; i++)
+        du[nq + i] += f->sat_col[i] * excess;
     return SHIMMY_OK;
 }
 
@@ -225,13 +225,10 @@ static int classical_jacobian(shimmy_field *f, const double *u, double *J, shimm
     (void)err;
     const int n = f->n, nq = f->sm.nq, il = 2 * nq + STAB_LAMBDA;
     memcpy(J, f->A, sizeof(double) * (size_t)(n * n));
-    double slope, col[3];
+    double slope;
     saturation(&f->sm.tyre, u[il], &slope);
-    if (slope != 0) {
-        saturation_column(f, col);
-        for (int i = 0; i < nq; i++)
-            J[(nq + i) * n + il] += col[i] * slope;
-    }
+    for (int i = 0; slope != 0 && i < nq; i++)
+        J[(nq + i) * n + il] += f->sat_col[i] * slope;
     return SHIMMY_OK;
 }
 
