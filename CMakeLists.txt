@@ -28,6 +28,7 @@ set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g")
 
 option(SHIMMY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHIMMY_MPI "Share sweep cases among MPI ranks" OFF)
+option(SHIMMY_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
                     -Wno-unused-parameter -Werror -D_XOPEN_SOURCE=700)
@@ -232,6 +233,9 @@ add_dependencies(bench_fmu shimmy_fmi2)
 add_executable(friction_loop ${CMAKE_SOURCE_DIR}/bench/friction_loop.c)
 target_include_directories(friction_loop PRIVATE ${CMAKE_SOURCE_DIR}/bench)
 target_link_libraries(friction_loop PRIVATE shimmy_shared)
+if(SHIMMY_FUZZ) # the library once more, instrumented, and the harnesses (fuzz/README.md)
+  add_subdirectory(fuzz)
+endif()
 
 # ---- Install: cmake --install BUILD --prefix P ---------------------------------------------
 install(TARGETS shimmy_shared shimmy EXPORT shimmyTargets

@@ -1,7 +1,9 @@
 /* Helpers shared by the subcommands: exit codes, config loading, terminal progress. */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -29,6 +31,70 @@ int cli_usage_error(const char *cmd, const char *fmt, ...)
     fprintf(stderr, " (see 'shimmy %s --help')\n", cmd);
     va_end(ap);
     return 2;
+}
+
+int cli_check_plot_dir(const char *cmd, const char *option, const char *dir,
+                       const char *instead)
+{
+    if (!strpbrk(dir, "\n\r"))
+        return 0;
+    char shown[256]; /* the name with its line breaks written \n, \r */
+    size_t n = 0;
+    for (const char *c = dir; *c && n + 3 < sizeof shown; c++) {
+        if (*c == '\n' || *c == '\r')
+            shown[n++] = '\\';
+        shown[n++] = *c == '\n' ? 'n' : *c == '\r' ? 'r' : *c;
+    }
+    shown[n] = '\0';
+    return cli_usage_error(cmd,
+                           "%s '%s': the name holds a line break, which gnuplot cannot take in "
+                           "a file name: expected a directory name on one line%s%s",
+                           option, shown, instead ? ", or " : "", instead ? instead : "");
+}
+
+/* Drop the last component of p[0..*k) and the slashes before it (a leading '/' stays). */
+static void strip_component(const char *p, size_t *k)
+{
+    while (*k > 0 && p[*k - 1] != '/')
+        (*k)--;
+    while (*k > 1 && p[*k - 1] == '/')
+        (*k)--;
+}
+
+int cli_out_dir_make(cli_out_dir *d, const char *dir, shimmy_error *err)
+{
+    size_t k = strlen(dir);
+    d->path[0] = '\0';
+    d->kept = 0;
+    if (k >= sizeof d->path)
+        return shimmy_mkdir_p(dir, err); /* refused there, nothing made */
+    memcpy(d->path, dir, k + 1);
+    /* the longest prefix there already; only a level known to be missing counts as made */
+    char p[sizeof d->path];
+    memcpy(p, dir, k + 1);
+    struct stat st;
+    for (;;) {
+        p[k] = '\0';
+        if (k == 0 || stat(p, &st) == 0 || errno != ENOENT)
+            break;
+        strip_component(p, &k);
+    }
+    d->kept = k;
+    return shimmy_mkdir_p(dir, err);
+}
+
+int cli_fail_in(const char *cmd, const shimmy_error *err, const cli_out_dir *d)
+{
+    char p[sizeof d->path];
+    size_t k = strlen(d->path);
+    memcpy(p, d->path, k + 1);
+    while (k > d->kept) {
+        p[k] = '\0';
+        if (rmdir(p) != 0) /* not empty (or not ours to remove): it and its parents stay */
+            break;
+        strip_component(p, &k);
+    }
+    return cli_fail(cmd, err);
 }
 
 int cli_load_config(const char *path, int need, const char *const *sets, int nsets,

@@ -21,6 +21,29 @@ int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format
 int cli_load_config(const char *path, int need, const char *const *sets, int nsets,
                     shimmy_config *cfg, shimmy_error *err);
 
+/* A directory for gnuplot's figures: one whose name holds a line break (gnuplot cannot take it
+ * in a file name) is a usage error before anything is made or written, its message naming
+ * option and `instead` (another way, "--no-plot"; NULL: none). 0 if fine, else the exit status
+ * (2) after the message. */
+int cli_check_plot_dir(const char *cmd, const char *option, const char *dir,
+                       const char *instead);
+
+/* The output directory of a command, made with its parents by cli_out_dir_make: `kept` is the
+ * length of the longest prefix of path that was there before, the rest was made. */
+typedef struct {
+    char path[4096];
+    size_t kept;
+} cli_out_dir;
+
+/* shimmy_mkdir_p(dir), remembering which levels of it were missing. Initialise d with
+ * {.kept = 0} so that cli_fail_in is safe before it is called. */
+int cli_out_dir_make(cli_out_dir *d, const char *dir, shimmy_error *err);
+
+/* cli_fail after removing what cli_out_dir_make made, deepest first, each level only if it is
+ * still empty: a command that fails before writing leaves no empty directory behind, and never
+ * removes a directory that was there or a file written into it. */
+int cli_fail_in(const char *cmd, const shimmy_error *err, const cli_out_dir *d);
+
 /* Progress on a terminal: a line on stderr rewritten in place, only if stderr is a tty. */
 typedef struct {
     bool tty;

@@ -156,6 +156,8 @@ int cmd_bifurcation(int argc, char **argv)
     double v = 0;
     if (!param)
         return cli_usage_error(cmd, "missing --param SECTION.KEY=START:STOP");
+    if (!no_plot && (rc = cli_check_plot_dir(cmd, "--out", out, "--no-plot")))
+        return rc;
     if ((rc = parse_range("--param", param, o.param[0], &o.start[0], &o.stop[0])) ||
         (param2 && (rc = parse_range("--param2", param2, o.param[1], &o.start[1], &o.stop[1]))))
         return rc;
@@ -193,12 +195,13 @@ int cmd_bifurcation(int argc, char **argv)
         return cli_fail(cmd, &err);
     char command[4096];
     cli_command_line(command, sizeof command, argc, argv, "shimmy");
-    if (!(rc = shimmy_mkdir_p(out, &err)) &&
+    cli_out_dir dir = {.kept = 0};
+    if (!(rc = cli_out_dir_make(&dir, out, &err)) &&
         !(rc = shimmy_write_bifurcation_files(out, &res, config, command, &err))) {
         print_findings(&res);
         if (!no_plot)
             rc = shimmy_write_bifurcation_plots(out, &res, NULL, &err);
     }
     shimmy_bifurcation_free(&res);
-    return rc ? cli_fail(cmd, &err) : 0;
+    return rc ? cli_fail_in(cmd, &err, &dir) : 0;
 }

@@ -59,6 +59,8 @@ int cmd_contact(int argc, char **argv)
         return cli_usage_error(CMD, "CONFIG missing (for example examples/rg1.ini)");
     if (curves && method_name)
         return cli_usage_error(CMD, "--curves draws every method; drop --method");
+    if (curves && (rc = cli_check_plot_dir(CMD, "--curves", curves, NULL)))
+        return rc;
     shimmy_config cfg;
     shimmy_error err = {0};
     /* a configuration that cannot be read or is wrong is bad input either way: exit 2 */
@@ -75,7 +77,11 @@ int cmd_contact(int argc, char **argv)
     nominal.load = SHIMMY_LOAD_CONSTANT;
     shimmy_spot spot;
     shimmy_spot_at(&nominal, 0.0, &spot);
+    cli_out_dir dir = {.kept = 0}; /* made here to know what to remove if left empty */
+    if (curves && (cli_out_dir_make(&dir, curves, &err) ||
+                   shimmy_write_contact_curves(curves, &spot, &err)))
+        return cli_fail_in(CMD, &err, &dir);
     if (curves)
-        return shimmy_write_contact_curves(curves, &spot, &err) ? cli_fail(CMD, &err) : 0;
+        return 0;
     return run_rows(&spot, method);
 }

@@ -52,6 +52,8 @@ int cmd_simulate(int argc, char **argv)
     if (rc != CLI_GO_ON)
         return rc;
     const int plot = !no_plot;
+    if (plot && (rc = cli_check_plot_dir(cmd, "--out", out, "--no-plot")))
+        return rc;
 
     shimmy_config cfg;
     shimmy_error err = {0};
@@ -60,9 +62,10 @@ int cmd_simulate(int argc, char **argv)
     int status = cli_load_config(config, need, sets.item, sets.n, &cfg, &err);
     if (status)
         return cli_fail(cmd, &err);
-    status = shimmy_mkdir_p(out, &err);
+    cli_out_dir dir = {.kept = 0}; /* made first (a bad DIR fails fast), removed if left empty */
+    status = cli_out_dir_make(&dir, out, &err);
     if (status)
-        return cli_fail(cmd, &err);
+        return cli_fail_in(cmd, &err, &dir);
 
     shimmy_timeseries ts = {0};
     cli_progress progress;
@@ -76,7 +79,7 @@ int cmd_simulate(int argc, char **argv)
     cli_progress_end(&progress);
     if (status) {
         shimmy_timeseries_free(&ts);
-        return cli_fail(cmd, &err);
+        return cli_fail_in(cmd, &err, &dir);
     }
 
     size_t len = strlen(out) + 32;
@@ -107,7 +110,7 @@ int cmd_simulate(int argc, char **argv)
     free(csv);
     free(json);
     if (status)
-        return cli_fail(cmd, &err);
+        return cli_fail_in(cmd, &err, &dir);
 
     printf("touchdown of %s (%s friction, %s sticking), written to %s/\n",
            config ? config : "RG-1", shimmy_friction_method_name(cfg.contact.method),

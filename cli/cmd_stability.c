@@ -113,6 +113,8 @@ int cmd_stability(int argc, char **argv)
     int rc = cli_parse(&c, argc, argv);
     if (rc != CLI_GO_ON)
         return rc;
+    if (!no_plot && (rc = cli_check_plot_dir(cmd, "--out", out, "--no-plot")))
+        return rc;
     double v0 = 0, v1 = 0;
     int count = 0;
     if (speed && (rc = parse_speed(cmd, speed, &v0, &v1, &count)))
@@ -133,8 +135,9 @@ int cmd_stability(int argc, char **argv)
         return cli_fail(cmd, &err);
     shimmy_stability_map map;
     const shimmy_stability_map *m = spec ? &map : NULL;
+    cli_out_dir dir = {.kept = 0};
     if (!(rc = compute_map(&cfg, spec, v0, v1, count, &map, &err)) &&
-        !(rc = shimmy_mkdir_p(out, &err)) &&
+        !(rc = cli_out_dir_make(&dir, out, &err)) &&
         !(rc = shimmy_write_stability_files(out, &cfg, &res, m, &err))) {
         print_verdict(stdout, &res);
         if (!no_plot)
@@ -142,7 +145,7 @@ int cmd_stability(int argc, char **argv)
     }
     shimmy_stability_free(&res);
     shimmy_stability_map_free(&map);
-    return rc ? cli_fail(cmd, &err) : 0;
+    return rc ? cli_fail_in(cmd, &err, &dir) : 0;
 }
 
 int cmd_assess(int argc, char **argv)

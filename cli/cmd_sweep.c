@@ -16,7 +16,18 @@
 
 static volatile sig_atomic_t sweep_signal;
 
-static void on_signal(int sig) { sweep_signal = sig; }
+/* The first signal stops the sweep gracefully; a second kills, its temporaries and plotting
+ * child cleaned up first (shimmy_cleanup is async-signal-safe). */
+static void on_signal(int sig)
+{
+    if (!sweep_signal) {
+        sweep_signal = sig;
+        return;
+    }
+    shimmy_cleanup();
+    signal(sig, SIG_DFL);
+    raise(sig); /* delivered, by the default action, when this handler returns */
+}
 
 static int sweep_should_stop(void *user) { return sweep_signal != 0; }
 
@@ -123,6 +134,27 @@ static int build_sweep(const char *config, const cli_list *sets, const cli_list 
     return rc;
 }
 
+/* The journal lines a resume ignored, and what became of their cases, as far as it is known: a
+ * line that fails its checksum names no case for sure, so only a finished sweep tells that every
+ * case without a good record (theirs among them, unless another line held it) was run again. */
+static void report_dropped(const shimmy_sweep_report *rep, int rc)
+{
+    const size_t missing = rep->cases - rep->journalled_before;
+    fprintf(stderr, "shimmy sweep: %zu torn or corrupt journal line(s) ignored; ",
+            rep->dropped_lines);
+    if (rc == SHIMMY_OK && missing > 0)
+        fprintf(stderr, "the %zu case(s) without a good record were run (again, for those a "
+                        "torn or corrupt line held)\n", missing);
+    else if (rc == SHIMMY_OK)
+        fprintf(stderr, "every case had a good record, so none was run again\n");
+    else if (rep->run > 0)
+        fprintf(stderr, "%zu case(s) without a good record were run before the sweep stopped; "
+                        "the rest run on --resume\n", rep->run);
+    else
+        fprintf(stderr, "no case was run again (the cases without a good record run on "
+                        "--resume)\n");
+}
+
 /* Run it with SIGINT/SIGTERM handled: running cases stop, finished ones are journalled; a
  * second signal kills. Prints the outcome (rank 0); returns the exit status. */
 static int run_sweep(const shimmy_sweep *sweep, const char *out, int jobs, int resume,
@@ -131,7 +163,7 @@ static int run_sweep(const shimmy_sweep *sweep, const char *out, int jobs, int r
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
@@ -156,9 +188,7 @@ static int run_sweep(const shimmy_sweep *sweep, const char *out, int jobs, int r
     if (rank != 0)
         return cli_exit_status(rc);
     if (rep.dropped_lines > 0)
-        fprintf(stderr, "shimmy sweep: %zu torn or corrupt journal line(s) ignored; those cases "
-                        "were run again\n",
-                rep.dropped_lines);
+        report_dropped(&rep, rc);
     if (rc == SHIMMY_EINTERRUPTED) {
         fprintf(stderr, "shimmy sweep: %s: run again with --resume to finish\n", err.message);
         return cli_exit_status(rc);
@@ -198,6 +228,8 @@ static int sweep_main(int argc, char **argv, int rank, int use_mpi)
                          : 2;
     if (!out)
         return rank == 0 ? cli_usage_error(cmd, "--out DIR missing") : 2;
+    if (!no_plot && strpbrk(out, "\n\r")) /* before any journal is written */
+        return rank == 0 ? cli_check_plot_dir(cmd, "--out", out, "--no-plot") : 2;
     if (vary.n == 0)
         return rank == 0 ? cli_usage_error(cmd, "no --vary SECTION.KEY=SPEC given") : 2;
     shimmy_sweep *sweep = NULL;

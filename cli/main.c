@@ -33,6 +33,10 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* SIGINT, SIGTERM, SIGHUP: gnuplot and AUTO stopped, temporaries removed, then the signal */
+    shimmy_error err = {0};
+    if (shimmy_cleanup_on_signals(&err) != SHIMMY_OK)
+        fprintf(stderr, "shimmy: warning: %s\n", err.message);
     if (argc < 2) {
         usage(stderr);
         return 2;

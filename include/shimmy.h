@@ -1294,23 +1294,44 @@ int shimmy_write_landing_plots(const char *dir, const char *csv_path,
                                const shimmy_summary *summary, const char *title,
                                shimmy_error *err);
 
-/* Open `path`.tmp for writing; pair with shimmy_file_commit or shimmy_file_abort. */
+/* Open the temporary `path`.PID.tmp (PID ours; tmp_path gets the name) for writing; pair with
+ * shimmy_file_commit or shimmy_file_abort. First removes the `path`.PID.tmp that runs no longer
+ * alive left (exactly that pattern, a PID that kill(PID, 0) finds no process for); registers
+ * the temporary for shimmy_cleanup. */
 FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err);
 
-/* Close and rename the temporary file onto path. */
+/* Flush, fsync and close the temporary file, rename it onto path and fsync path's directory
+ * (the name is durable); on any failure remove it (SHIMMY_EIO, the message naming path). */
 int shimmy_file_commit(FILE *f, const char *tmp_path, const char *path, shimmy_error *err);
 
 /* Close and remove the temporary file. */
 void shimmy_file_abort(FILE *f, const char *tmp_path);
 
+/* Undo what the library has under way in this process: kill (SIGKILL) and reap the helper
+ * programs it runs (gnuplot, AUTO), remove its temporary files and AUTO's private
+ * directories. Async-signal-safe: call it from your own SIGINT/SIGTERM handler, then end the
+ * process (the outputs it interrupted fail if the process goes on). */
+void shimmy_cleanup(void);
+
+/* Install handlers of SIGINT, SIGTERM and SIGHUP that call shimmy_cleanup, restore the
+ * default action and raise the signal again (the process dies of it, as its exit status
+ * tells). A signal ignored at the call (nohup, a background job) stays ignored; handlers
+ * installed later replace these. SHIMMY_EIO if sigaction fails. The shimmy CLI calls it. */
+int shimmy_cleanup_on_signals(shimmy_error *err);
+
 /* Create a directory (and parents) if missing. */
 int shimmy_mkdir_p(const char *path, shimmy_error *err);
 
-/* Run gnuplot on a script (text); the script's outputs are written by gnuplot itself. */
+/* Run gnuplot (found in PATH, its stdout our stderr) on a script written to its stdin; the
+ * script's outputs are written by gnuplot itself. SHIMMY_EIO if it cannot start, fails, or
+ * stops reading (no SIGPIPE reaches the caller). shimmy_cleanup stops it. */
 int shimmy_gnuplot(const char *script, shimmy_error *err);
 
-/* Run gnuplot on a script that writes tmp_paths[0..n-1]; rename each onto paths[i] if gnuplot
- * succeeded, else remove them: no half-drawn PNG is ever visible under its name. */
+/* Run gnuplot on a script that writes tmp_paths[0..n-1]; if gnuplot succeeded and every file
+ * is whole (a .png: the signature and its final IEND chunk; gnuplot does not tell a failed
+ * write), fsync and rename each onto paths[i] and fsync the directory, else remove them all
+ * (SHIMMY_EIO, "incomplete PNG: disk full?"): no half-drawn PNG is ever visible under its
+ * name. Dead runs' paths[i].PID.tmp are removed first, as shimmy_file_begin does. */
 int shimmy_gnuplot_commit(const char *script, int n, const char *const *tmp_paths,
                           const char *const *paths, shimmy_error *err);
 

@@ -15,17 +15,26 @@
 #include <unistd.h>
 
 #include "bifurcation_internal.h"
+#include "io_internal.h"
 
+/* shimmy-auto-PID-XXXXXX: a later analysis removes it if this process died without doing so
+ * (shimmy_cleanup does on a signal). Kept ones (SHIMMY_AUTO_KEEP) are shimmy-auto-XXXXXX. */
 int auto_make_dir(char *path, size_t size, shimmy_error *err)
 {
-    const char *tmp = getenv("TMPDIR");
+    const char *tmp = getenv("TMPDIR"), *keep = getenv("SHIMMY_AUTO_KEEP");
+    int kept = keep && *keep && strcmp(keep, "0") != 0;
     if (!tmp || !*tmp)
         tmp = "/tmp";
-    if ((size_t)snprintf(path, size, "%s/shimmy-auto-XXXXXX", tmp) >= size)
+    io_remove_dead_dirs(tmp, "shimmy-auto-");
+    int n = kept ? snprintf(path, size, "%s/shimmy-auto-XXXXXX", tmp)
+                 : snprintf(path, size, "%s/shimmy-auto-%ld-XXXXXX", tmp, (long)getpid());
+    if (n < 0 || (size_t)n >= size)
         return shimmy_error_set(err, SHIMMY_EIO, "%s: TMPDIR is too long", tmp);
     if (!mkdtemp(path))
         return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot make a private directory for AUTO: "
                                 "%s", path, strerror(errno));
+    if (!kept)
+        io_track_dir(path);
     return SHIMMY_OK;
 }
 
@@ -38,8 +47,10 @@ static int remove_entry(const char *path, const struct stat *st, int flag, struc
 
 void auto_remove_dir(const char *path)
 {
-    if (path && *path)
+    if (path && *path) {
         nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+        io_untrack_dir(path);
+    }
 }
 
 int auto_copy_file(const char *from, const char *to, shimmy_error *err)
@@ -126,7 +137,7 @@ static pid_t start_program(const char *program, const char *dir)
     if (!env)
         return -1;
     char *const argv[] = {(char *)program, NULL};
-    pid_t pid = fork();
+    pid_t pid = io_fork_tracked(); /* shimmy_cleanup stops it */
     if (pid == 0) {
         int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0600);
         if (fd < 0 || chdir(dir) != 0)
@@ -141,22 +152,39 @@ static pid_t start_program(const char *program, const char *dir)
     return pid;
 }
 
+/* Reap pid, which has ended (waited for with WNOWAIT): it leaves the registry first, so that
+ * shimmy_cleanup never kills its pid once another process may have it. 0, or -1. */
+static int reap(pid_t pid, int *status)
+{
+    io_untrack_child(pid);
+    while (waitpid(pid, status, 0) < 0)
+        if (errno != EINTR)
+            return -1;
+    return 0;
+}
+
 /* Wait for pid up to timeout s; kill it then. *status gets its wait status. */
 static int wait_program(pid_t pid, double timeout, int *status)
 {
     struct timespec t0, now, nap = {0, 2000000};
     clock_gettime(CLOCK_MONOTONIC, &t0);
     for (;;) {
-        pid_t w = waitpid(pid, status, WNOHANG);
-        if (w == pid)
-            return 0;
-        if (w < 0 && errno != EINTR)
+        siginfo_t si;
+        si.si_pid = 0;
+        int w = waitid(P_PID, (id_t)pid, &si, WEXITED | WNOHANG | WNOWAIT);
+        if (w == 0 && si.si_pid == pid)
+            return reap(pid, status);
+        if (w < 0 && errno != EINTR) {
+            io_untrack_child(pid);
             return -1;
+        }
         clock_gettime(CLOCK_MONOTONIC, &now);
         if ((double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) >
             timeout) {
             kill(pid, SIGKILL);
-            waitpid(pid, status, 0);
+            while (waitid(P_PID, (id_t)pid, &si, WEXITED | WNOWAIT) != 0 && errno == EINTR)
+                ;
+            reap(pid, status);
             return 1;
         }
         nanosleep(&nap, NULL);

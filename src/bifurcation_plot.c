@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io_internal.h"
 #include "shimmy.h"
 
 enum { SCRIPT_MAX = 65536, PANELS_MAX = 4 };
@@ -145,8 +146,8 @@ static int plot_branches(const char *dir, const shimmy_bifurcation *r, const cha
     char csv[4200], png[4200], tmp[4300], qc[8600], qt[8700], qtitle[600];
     snprintf(csv, sizeof csv, "%s/bifurcation.csv", dir);
     snprintf(png, sizeof png, "%s/bifurcation.png", dir);
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
-    if (shimmy_gnuplot_quote(qc, sizeof qc, csv) || shimmy_gnuplot_quote(qt, sizeof qt, tmp) ||
+    if (io_temp_name(png, tmp, sizeof tmp) || shimmy_gnuplot_quote(qc, sizeof qc, csv) ||
+        shimmy_gnuplot_quote(qt, sizeof qt, tmp) ||
         shimmy_gnuplot_quote(qtitle, sizeof qtitle, title))
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path or title too long for the plot",
                                 dir);
@@ -188,8 +189,8 @@ static int plot_plane(const char *dir, const shimmy_bifurcation *r, const char *
     snprintf(csv, sizeof csv, "%s/bifurcation.csv", dir);
     snprintf(grid, sizeof grid, "%s/bifurcation_grid.csv", dir);
     snprintf(png, sizeof png, "%s/bifurcation_2p.png", dir);
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
-    if (shimmy_gnuplot_quote(qc, sizeof qc, csv) || shimmy_gnuplot_quote(qg, sizeof qg, grid) ||
+    if (io_temp_name(png, tmp, sizeof tmp) || shimmy_gnuplot_quote(qc, sizeof qc, csv) ||
+        shimmy_gnuplot_quote(qg, sizeof qg, grid) ||
         shimmy_gnuplot_quote(qt, sizeof qt, tmp) || shimmy_gnuplot_quote(qtitle, sizeof qtitle,
                                                                           title))
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path or title too long for the plot",

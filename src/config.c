@@ -1,5 +1,6 @@
 /* Configuration: INI files read with inih, every key checked against the schema
- * (config_sections.c, config_tyre.c, config_landing.c); overrides by name; checks across keys.
+ * (config_sections.c, config_tyre.c, config_landing.c); checks across keys. Overrides by name
+ * are config_override.c.
  *
  * Messages name the file, the line, the section and key, and what was expected. Physical
  * parameters are required; numerical settings have documented defaults (docs/config.md). */
@@ -13,7 +14,7 @@
 #include <ini.h>
 
 #include "config_internal.h"
-#include "format_internal.h"
+#include "contact_internal.h"
 #include "gear_internal.h"
 #include "landing_internal.h"
 #include "spot_laws.h"
@@ -36,6 +37,8 @@ typedef struct {
     /* a table may go on over indented lines (inih's multiline values): its text so far */
     int indented;                /* the line just read starts with a blank */
     const cfg_key *table_key;    /* the key of the last line, if a table */
+    const cfg_section *table_sec; /* its section */
+    int table_line;              /* the table's last line so far */
     char table_text[4096];
     int unknown_line;            /* header line of an unknown section not yet reported */
     char unknown_name[128];
@@ -62,8 +65,12 @@ static char *reader(char *str, int num, void *stream)
         return NULL;
     }
     int i = 0;
+    if (ctx->line == 0 && !strncmp(ctx->cursor, "\xEF\xBB\xBF", 3))
+        ctx->cursor += 3; /* a UTF-8 byte order mark: taken here, not from line 1's buffer */
     while (i < num - 1 && ctx->cursor[0] != '\0') {
         char c = *ctx->cursor++;
+        if (c == '\r' && *ctx->cursor == '\n')
+            continue; /* CRLF as LF: a line holds as many characters with either end */
         str[i++] = c;
         if (c == '\n')
             break;
@@ -71,10 +78,12 @@ static char *reader(char *str, int num, void *stream)
     str[i] = '\0';
     ctx->line++;
     /* inih would take the rest of a longer line for a new line: refuse it instead. */
-    if (i == num - 1 && str[i - 1] != '\n' && *ctx->cursor != '\0' && !ctx->failed) {
+    if (i == num - 1 && str[i - 1] != '\n' && (*ctx->cursor != '\0' || str[i - 1] != '\r') &&
+        !ctx->failed) {
         shimmy_error_set(ctx->err, SHIMMY_ECONFIG,
-                         "%s:%d: line longer than %d characters: expected shorter lines",
-                         ctx->name, ctx->line, num - 2);
+                         "%s:%d: line longer than %d characters: expected at most %d (a long "
+                         "table goes on over indented lines)",
+                         ctx->name, ctx->line, num - 2, num - 2);
         ctx->failed = 1;
         return NULL;
     }
@@ -114,11 +123,49 @@ static bool table_continues(load_ctx *ctx, const cfg_key *key, const char *value
 {
     if (!ctx->indented || ctx->table_key != key)
         return false;
-    size_t n = strlen(ctx->table_text);
-    int m = snprintf(ctx->table_text + n, sizeof ctx->table_text - n, ", %s", value);
+    size_t n = strlen(ctx->table_text); /* a line may end with its comma, or not */
+    int m = snprintf(ctx->table_text + n, sizeof ctx->table_text - n,
+                     n && ctx->table_text[n - 1] == ',' ? " %s" : ", %s", value);
     if (m < 0 || (size_t)m >= sizeof ctx->table_text - n)
         ctx->table_text[0] = '\0';
+    ctx->table_line = ctx->line;
     return true;
+}
+
+/* Store a value, a table's text so far without the comma it may end with (an indented line
+ * may go on with the pairs; table_closed refuses the comma if none does); false with what was
+ * expected. */
+static bool store_so_far(const cfg_key *key, const char *text, shimmy_config *cfg,
+                         char *expect, size_t size)
+{
+    char cut[sizeof ((load_ctx *)0)->table_text];
+    size_t n = strlen(text);
+    const char *value = text;
+    if (key->type == CFG_TABLE && n > 0 && n < sizeof cut && text[n - 1] == ',') {
+        memcpy(cut, text, n - 1);
+        cut[n - 1] = '\0';
+        value = cut;
+    }
+    if (cfg_store_value(key, value, cfg))
+        return true;
+    cfg_value_expect(key, text, expect, size);
+    return false;
+}
+
+/* The table of the last key is complete (another key follows, or the file ends): a comma after
+ * its last pair that no indented line went on from is an empty entry. */
+static int table_closed(load_ctx *ctx)
+{
+    size_t n = ctx->table_key ? strlen(ctx->table_text) : 0;
+    if (ctx->failed || n == 0 || ctx->table_text[n - 1] != ',')
+        return ctx->failed;
+    char expect[800];
+    cfg_value_expect(ctx->table_key, ctx->table_text, expect, sizeof expect);
+    shimmy_error_set(ctx->err, SHIMMY_ECONFIG, "%s:%d: [%s] %s = '%.300s': %s", ctx->name,
+                     ctx->table_line, ctx->table_sec->name, ctx->table_key->name,
+                     ctx->table_text, expect);
+    ctx->failed = 1;
+    return 1;
 }
 
 static int handler(void *user, const char *section, const char *name, const char *value)
@@ -126,7 +173,7 @@ static int handler(void *user, const char *section, const char *name, const char
     load_ctx *ctx = user;
     if (ctx->failed)
         return 1;
-    char list[512];
+    char list[512], expect[800];
     const cfg_section *sec = cfg_find_section(section);
     if (!sec) {
         cfg_section_list(list, sizeof list);
@@ -160,11 +207,9 @@ static int handler(void *user, const char *section, const char *name, const char
                              ctx->name, ctx->line, section, name, seen->line[k],
                              sizeof ctx->table_text - 1, SHIMMY_TABLE_MAX);
             ctx->failed = 1;
-        } else if (!cfg_store_value(key, ctx->table_text, ctx->cfg)) {
-            char expect[512];
-            cfg_key_expect(key, expect, sizeof expect);
+        } else if (!store_so_far(key, ctx->table_text, ctx->cfg, expect, sizeof expect)) {
             shimmy_error_set(ctx->err, SHIMMY_ECONFIG,
-                             "%s:%d: [%s] %s (from line %d on) = '%.300s': expected %s", ctx->name,
+                             "%s:%d: [%s] %s (from line %d on) = '%.300s': %s", ctx->name,
                              ctx->line, section, name, seen->line[k], ctx->table_text, expect);
             ctx->failed = 1;
         }
@@ -177,15 +222,17 @@ static int handler(void *user, const char *section, const char *name, const char
         ctx->failed = 1;
         return 1;
     }
+    if (table_closed(ctx))
+        return 1;
     seen->line[k] = ctx->line;
     ctx->table_key = key->type == CFG_TABLE ? key : NULL;
+    ctx->table_sec = sec;
+    ctx->table_line = ctx->line;
     if (ctx->table_key)
         snprintf(ctx->table_text, sizeof ctx->table_text, "%s", value);
-    if (!cfg_store_value(&sec->keys[k], value, ctx->cfg)) {
-        char expect[512];
-        cfg_key_expect(&sec->keys[k], expect, sizeof expect);
-        shimmy_error_set(ctx->err, SHIMMY_ECONFIG, "%s:%d: [%s] %s = '%s': expected %s",
-                         ctx->name, ctx->line, section, name, value, expect);
+    if (!store_so_far(key, value, ctx->cfg, expect, sizeof expect)) {
+        shimmy_error_set(ctx->err, SHIMMY_ECONFIG, "%s:%d: [%s] %s = '%s': %s", ctx->name,
+                         ctx->line, section, name, value, expect);
         ctx->failed = 1;
     }
     return 1;
@@ -212,6 +259,8 @@ int shimmy_config_load_string(const char *text, const char *name, int need, shim
     for (int s = 0; s < CFG_NSECTIONS; s++)
         ctx->seen[s].file = name;
     int rc = ini_parse_stream(reader, ctx, handler, ctx);
+    if (rc == 0)
+        table_closed(ctx); /* the file's last key */
     int status = SHIMMY_OK;
     if (ctx->failed) {
         status = SHIMMY_ECONFIG;
@@ -312,200 +361,6 @@ int shimmy_config_rg1(shimmy_config *cfg, shimmy_error *err)
 }
 
 /* ---------------------------------------------------------------------------------------- */
-/* Overrides: a batch is applied whole, then checked, so their order does not matter.        */
-
-/* What an override batch changed, for the rules checked after the whole batch. */
-typedef struct {
-    bool exponent; /* pressure_exponent was set */
-    bool stick;    /* contact.stick was set */
-} override_notes;
-
-/* Split "section.key=value" in buf; NULL key on a malformed assignment. */
-static void split_assignment(char *buf, const char **section, const char **key, char **value)
-{
-    char *eq = strchr(buf, '='), *dot = strchr(buf, '.');
-    *key = NULL;
-    if (!eq || !dot || dot > eq)
-        return;
-    *eq = '\0';
-    *dot = '\0';
-    *section = buf;
-    *key = dot + 1;
-    *value = eq + 1;
-    while (**value == ' ')
-        (*value)++;
-}
-
-/* Keep the alternatives of a quantity consistent: the key set last wins. */
-static void override_alternatives(shimmy_config *cfg, const char *section, const char *key,
-                                  override_notes *notes)
-{
-    shimmy_gear *g = &cfg->gear;
-    shimmy_contact_config *c = &cfg->contact;
-    if (!strcmp(section, "gear")) {
-        if (!strcmp(key, "k_dx")) g->zeta_x = NAN_INIT;
-        if (!strcmp(key, "k_dy")) g->zeta_y = NAN_INIT;
-        if (!strcmp(key, "k_dgamma")) g->zeta_g = NAN_INIT;
-    } else if (!strcmp(section, "strut")) {
-        if (!strcmp(key, "orifice_area")) cfg->strut.orifice_table.n = 0;
-        if (!strcmp(key, "orifice_table")) cfg->strut.orifice_area = NAN_INIT;
-    } else if (!strcmp(section, "tyre_vertical")) {
-        if (!strcmp(key, "stiffness")) cfg->tyre_vertical.force_table.n = 0;
-        if (!strcmp(key, "force_table")) cfg->tyre_vertical.stiffness = NAN_INIT;
-        if (!strcmp(key, "damping")) cfg->tyre_vertical.damping_ratio = NAN_INIT;
-    } else if (!strcmp(section, "contact")) {
-        if (!strcmp(key, "semi_axis_a")) c->a_of_N.n = 0;
-        if (!strcmp(key, "semi_axis_b")) c->b_of_N.n = 0;
-        if (!strcmp(key, "f1")) c->f1_of_N.n = 0;
-        if (!strcmp(key, "f2")) c->f2_of_N.n = 0;
-        if (!strcmp(key, "pressure") && c->spot.pressure != SHIMMY_PRESSURE_POWER && !notes->exponent)
-            c->spot.exponent = c->spot.pressure == SHIMMY_PRESSURE_HERTZ ? 0.5 : 0.0;
-        if (!strcmp(key, "pressure_exponent"))
-            notes->exponent = true;
-        if (!strcmp(key, "stick"))
-            notes->stick = true;
-    }
-}
-
-/* Apply one assignment to cfg (value checks only). */
-static int override_one(shimmy_config *cfg, const char *assignment, override_notes *notes,
-                        shimmy_error *err)
-{
-    char buf[4200];
-    size_t len = strlen(assignment);
-    if (len >= sizeof buf)
-        return shimmy_error_set(err, SHIMMY_ECONFIG, "override '%.60s...': too long", assignment);
-    memcpy(buf, assignment, len + 1);
-    const char *section = NULL, *key = NULL;
-    char *value = NULL;
-    split_assignment(buf, &section, &key, &value);
-    if (!key)
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "override '%s': expected SECTION.KEY=VALUE (for example "
-                                "contact.f1=0.8)",
-                                assignment);
-    char list[512];
-    const cfg_section *sec = cfg_find_section(section);
-    if (!sec) {
-        cfg_section_list(list, sizeof list);
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "override '%s': unknown section [%s]: expected one of %s",
-                                assignment, section, list);
-    }
-    int k = cfg_key_index(sec, key);
-    if (k < 0) {
-        cfg_key_list(sec, list, sizeof list);
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "override '%s': [%s] unknown key '%s': expected one of %s",
-                                assignment, section, key, list);
-    }
-    if (!cfg_store_value(&sec->keys[k], value, cfg)) {
-        char expect[512];
-        cfg_key_expect(&sec->keys[k], expect, sizeof expect);
-        return shimmy_error_set(err, SHIMMY_ECONFIG, "override '%s': [%s] %s = '%s': expected %s",
-                                assignment, section, key, value, expect);
-    }
-    override_alternatives(cfg, section, key, notes);
-    return SHIMMY_OK;
-}
-
-/* Rules of the finished batch that a file's section rules would have caught. */
-static int override_rules(const shimmy_config *cfg, const override_notes *notes,
-                          shimmy_error *err)
-{
-    const shimmy_contact_config *c = &cfg->contact;
-    if (notes->exponent && c->spot.pressure != SHIMMY_PRESSURE_POWER)
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "contact.pressure_exponent is set but pressure is not 'power': "
-                                "expected contact.pressure=power with it");
-    /* a load kind needs its own keys: never run on a silent zero rise time or table */
-    if (c->load == SHIMMY_LOAD_RAMP && !(c->load_rise_time > 0))
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "contact.load = ramp has no load_rise_time: expected "
-                                "contact.load_rise_time and contact.load_initial with it");
-    if (c->load == SHIMMY_LOAD_TABLE && c->load_table.n == 0)
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "contact.load = table has no load_table: expected "
-                                "contact.load_table with it");
-    /* the regularised law needs its delta: a file without one was written for setvalued */
-    if (notes->stick && c->stick == SHIMMY_STICK_REGULARISED && !(c->spot.delta > 0))
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "contact.stick = regularised has no regularisation (delta = 0): "
-                                "expected contact.regularisation > 0 with it");
-    if (c->stick == SHIMMY_STICK_SETVALUED && c->method == SHIMMY_FRICTION_PADE)
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "contact.stick = setvalued with method = pade: the Pade law's map "
-                                "of slip directions is not one to one (docs/contact.md section "
-                                "8), so its limit surface has no gauge: expected method = exact, "
-                                "table or ellipsoid");
-    if (cfg->has_landing && cfg->landing.weight == SHIMMY_WEIGHT_TAKEOFF &&
-        isnan(cfg->landing.takeoff_mass))
-        return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                "landing.weight = takeoff has no takeoff_mass: expected "
-                                "landing.takeoff_mass with it");
-    return SHIMMY_OK;
-}
-
-int shimmy_config_set_all(shimmy_config *cfg, const char *const *assignments, int n,
-                          shimmy_error *err)
-{
-    shimmy_config trial = *cfg;
-    override_notes notes = {false};
-    for (int i = 0; i < n; i++) {
-        int rc = override_one(&trial, assignments[i], &notes, err);
-        if (rc)
-            return rc;
-    }
-    int rc = override_rules(&trial, &notes, err);
-    int need = SHIMMY_NEED_CONTACT | (trial.has_gear ? SHIMMY_NEED_GEAR : 0) |
-               (trial.has_run ? SHIMMY_NEED_RUN : 0) | (trial.has_tyre ? SHIMMY_NEED_TYRE : 0);
-    gear_resolve_damping(&trial.gear); /* a fraction of critical follows stiffness and inertia */
-    if (!rc)
-        rc = shimmy_config_check(&trial, need, err);
-    if (rc != SHIMMY_OK) {
-        char inner[SHIMMY_MESSAGE_MAX];
-        snprintf(inner, sizeof inner, "%s", err ? err->message : "");
-        if (n == 1)
-            return shimmy_error_set(err, rc, "override '%s': %s", assignments[0], inner);
-        return shimmy_error_set(err, rc, "after the overrides: %s", inner);
-    }
-    *cfg = trial;
-    return SHIMMY_OK;
-}
-
-int shimmy_config_set(shimmy_config *cfg, const char *assignment, shimmy_error *err)
-{
-    return shimmy_config_set_all(cfg, &assignment, 1, err);
-}
-
-int shimmy_config_set_number(shimmy_config *cfg, const char *name, double value,
-                             shimmy_error *err)
-{
-    int i = shimmy_param_find(name);
-    if (i < 0)
-        return cfg_unknown_param(name, err);
-    const shimmy_param *p = shimmy_param_at(i);
-    char assignment[160], text[FMT_DOUBLE_MAX];
-    if (p->type == SHIMMY_PARAM_TABLE)
-        return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "parameter '%s' is a table: expected shimmy_config_set", name);
-    if (p->type == SHIMMY_PARAM_CHOICE) {
-        int k = 0;
-        while (p->choices[k])
-            k++;
-        if (!(value >= 0 && value < k && value == floor(value)))
-            return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                    "parameter '%s' = %g: expected a choice index 0..%d", name,
-                                    value, k - 1);
-        snprintf(assignment, sizeof assignment, "%s=%s", name, p->choices[(int)value]);
-    } else {
-        fmt_double(value, text); /* reads back to value: the file's checks see the number */
-        snprintf(assignment, sizeof assignment, "%s=%s", name, text);
-    }
-    return shimmy_config_set(cfg, assignment, err);
-}
-
-/* ---------------------------------------------------------------------------------------- */
 /* Cross-key checks                                                                         */
 
 /* load = landing and the three landing sections go together; their rules across sections. */
@@ -553,6 +408,29 @@ static int landing_check(const shimmy_config *cfg, shimmy_error *err)
     return SHIMMY_OK;
 }
 
+/* b/a over the run's loads within what the spot and the chosen law take. */
+static int contact_aspect_check(const shimmy_config *cfg, shimmy_error *err)
+{
+    const shimmy_contact_config *c = &cfg->contact;
+    double lo, hi;
+    spot_aspect_range(c, 0, &lo, &hi);
+    if (!(lo >= 1.0 / CONTACT_ASPECT_LIMIT && hi <= CONTACT_ASPECT_LIMIT))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s: [contact] semi_axis_b / semi_axis_a from %g to %g: expected "
+                                "%g <= b/a <= %g (a spot more elongated is a line contact)",
+                                cfg->source, lo, hi, 1.0 / CONTACT_ASPECT_LIMIT,
+                                CONTACT_ASPECT_LIMIT);
+    double mlo, mhi;
+    const char *why = contact_method_aspects(c->method, &mlo, &mhi);
+    if (why && !(lo >= mlo && hi <= mhi))
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s: [contact] method = %s with b/a from %g to %g: %s for %g <= "
+                                "b/a <= %g only: expected b/a there, or method = exact",
+                                cfg->source, shimmy_friction_method_name(c->method), lo, hi, why,
+                                mlo, mhi);
+    return SHIMMY_OK;
+}
+
 int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err)
 {
     const char *f = cfg->source;
@@ -564,6 +442,9 @@ int shimmy_config_check(const shimmy_config *cfg, int need, shimmy_error *err)
                                     "%s: [contact] rolling_h = %g with semi-axis a up to %g m "
                                     "gives |h| a = %g: expected |h| a <= 1 (pressure >= 0)",
                                     f, c->spot.h, am, fabs(c->spot.h) * am);
+        int rc = contact_aspect_check(cfg, err);
+        if (rc)
+            return rc;
         if (c->load == SHIMMY_LOAD_TABLE)
             for (int i = 0; i < c->load_table.n; i++)
                 if (c->load_table.x[i] < 0)

@@ -70,6 +70,10 @@ bool cfg_parse_number(const char *s, double *out);
 /* Parse `value` into the key's place in cfg; false if it is not what the key expects. */
 bool cfg_store_value(const cfg_key *key, const char *value, shimmy_config *cfg);
 
+/* After cfg_store_value refused `value`: "expected ..." as cfg_key_expect gives it, for a table
+ * preceded by its first bad entry ("entry 3 is empty (two commas in a row): expected ..."). */
+void cfg_value_expect(const cfg_key *key, const char *value, char *buf, size_t size);
+
 /* Write the key's value in cfg as a file would give it ("" for a table not given, NaN). */
 void cfg_format_value(const cfg_key *key, const shimmy_config *cfg, char *buf, size_t size);
 
@@ -113,5 +117,9 @@ int cfg_unknown_param(const char *name, shimmy_error *err);
 /* "[contact], [gear], ..." and "semi_axis_a, semi_axis_b, ..." for messages. */
 void cfg_section_list(char *buf, size_t size);
 void cfg_key_list(const cfg_section *sec, char *buf, size_t size);
+
+/* [tyre_vertical] force_table's rules (at least two pairs from 0:0, the force rising);
+ * where names it in the message (config_landing.c). */
+int cfg_force_table_rules(const shimmy_table *f, const char *where, shimmy_error *err);
 
 #endif

@@ -146,6 +146,20 @@ static const cfg_key tyre_vertical_keys[] = {
      "rolling radius R = R_0 - radius_factor delta (default 1)", ""},
 };
 
+int cfg_force_table_rules(const shimmy_table *f, const char *where, shimmy_error *err)
+{
+    if (f->n < 2 || f->x[0] != 0.0 || f->y[0] != 0.0)
+        return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                "%s: expected at least two pairs, the first 0:0", where);
+    for (int i = 1; i < f->n; i++)
+        if (!(f->y[i] > f->y[i - 1]))
+            return shimmy_error_set(err, SHIMMY_ECONFIG,
+                                    "%s pair %d (%g:%g): expected the force to rise with "
+                                    "deflection",
+                                    where, i + 1, f->x[i], f->y[i]);
+    return SHIMMY_OK;
+}
+
 static int tyre_vertical_finish(const cfg_section *sec, shimmy_config *cfg, const cfg_seen *seen,
                                 shimmy_error *err)
 {
@@ -155,19 +169,11 @@ static int tyre_vertical_finish(const cfg_section *sec, shimmy_config *cfg, cons
         (rc = cfg_exactly_one(sec, seen, "damping_ratio", "damping", " (or damping)", err)))
         return rc;
     if (cfg_given(sec, seen, "force_table")) {
-        const shimmy_table *f = &t->force_table;
-        int line = seen->line[cfg_key_index(sec, "force_table")];
-        if (f->n < 2 || f->x[0] != 0.0 || f->y[0] != 0.0)
-            return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                    "%s:%d: [tyre_vertical] force_table: expected at least two "
-                                    "pairs, the first 0:0",
-                                    seen->file, line);
-        for (int i = 1; i < f->n; i++)
-            if (!(f->y[i] > f->y[i - 1]))
-                return shimmy_error_set(err, SHIMMY_ECONFIG,
-                                        "%s:%d: [tyre_vertical] force_table pair %d (%g:%g): "
-                                        "expected the force to rise with deflection",
-                                        seen->file, line, i + 1, f->x[i], f->y[i]);
+        char where[4200];
+        snprintf(where, sizeof where, "%s:%d: [tyre_vertical] force_table", seen->file,
+                 seen->line[cfg_key_index(sec, "force_table")]);
+        if ((rc = cfg_force_table_rules(&t->force_table, where, err)))
+            return rc;
         t->stiffness = NAN;
     }
     if (cfg_given(sec, seen, "damping"))

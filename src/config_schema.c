@@ -2,6 +2,7 @@
  * stored, and the rules across keys (one of two alternatives, a key that is not used). */
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,34 +70,71 @@ bool cfg_parse_number(const char *s, double *out)
     return true;
 }
 
-static bool parse_table(const cfg_key *key, const char *s, shimmy_table *t)
+/* What is wrong, into why (when not NULL); false. */
+static bool table_refuse(char *why, size_t size, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static bool table_refuse(char *why, size_t size, const char *fmt, ...)
+{
+    if (why) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(why, size, fmt, ap);
+        va_end(ap);
+    }
+    return false;
+}
+
+/* Pairs "x:y, x:y, ...", each entry a pair: an empty one (",," or a comma at the end) is
+ * refused like any other bad entry. False at the first bad entry, what is wrong in why. */
+static bool parse_table(const cfg_key *key, const char *s, shimmy_table *t, char *why,
+                        size_t size)
 {
     char buf[4096];
     size_t len = strlen(s);
-    if (len >= sizeof buf)
-        return false;
-    memcpy(buf, s, len + 1);
     t->n = 0;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char *colon = strchr(tok, ':');
-        if (!colon || t->n >= SHIMMY_TABLE_MAX)
-            return false;
-        *colon = '\0';
-        while (*tok == ' ' || *tok == '\t')
-            tok++;
+    if (len >= sizeof buf)
+        return table_refuse(why, size, "longer than %zu characters", sizeof buf - 1);
+    memcpy(buf, s, len + 1);
+    for (char *p = buf, *next; p; p = next) {
+        const int i = t->n + 1;
+        next = strchr(p, ',');
+        if (next)
+            *next++ = '\0';
+        p += strspn(p, " \t");
+        char *colon = strchr(p, ':');
         double x, y;
-        if (!cfg_parse_number(tok, &x) || !cfg_parse_number(colon + 1, &y) || !isfinite(x))
-            return false;
+        if (*p == '\0')
+            return table_refuse(why, size, "entry %d is empty%s", i,
+                                !next ? (i > 1 ? " (a comma after the last pair)" : "")
+                                : i > 1 ? " (two commas in a row)"
+                                        : " (a comma before the first pair)");
+        if (t->n >= SHIMMY_TABLE_MAX)
+            return table_refuse(why, size, "more than %d pairs", SHIMMY_TABLE_MAX);
+        if (!colon)
+            return table_refuse(why, size, "entry %d '%s' is no pair x:y", i, p);
+        *colon = '\0';
+        if (!cfg_parse_number(p, &x) || !isfinite(x) || !cfg_parse_number(colon + 1, &y))
+            return table_refuse(why, size, "entry %d '%s:%s' is no pair of numbers", i, p,
+                                colon + 1);
         if (t->n > 0 && !(x > t->x[t->n - 1]))
-            return false;
+            return table_refuse(why, size, "entry %d: x = %g is not above the x before it", i, x);
         if (!cfg_in_range(key, y))
-            return false;
+            return table_refuse(why, size, "entry %d: y = %g is out of range", i, y);
         t->x[t->n] = x;
         t->y[t->n] = y;
         t->n++;
     }
-    return t->n >= 1;
+    return true;
+}
+
+void cfg_value_expect(const cfg_key *key, const char *value, char *buf, size_t size)
+{
+    char why[256] = "", expect[512];
+    shimmy_table scratch;
+    if (key->type == CFG_TABLE)
+        parse_table(key, value, &scratch, why, sizeof why);
+    cfg_key_expect(key, expect, sizeof expect);
+    snprintf(buf, size, "%s%sexpected %s", why, why[0] ? ": " : "", expect);
 }
 
 /* Parse `value` into the key's place in cfg. */
@@ -124,7 +162,7 @@ bool cfg_store_value(const cfg_key *key, const char *value, shimmy_config *cfg)
             }
         return false;
     case CFG_TABLE:
-        return parse_table(key, value, (shimmy_table *)base);
+        return parse_table(key, value, (shimmy_table *)base, NULL, 0);
     }
     return false;
 }

@@ -8,6 +8,7 @@
  * (so friction still never does positive work) and only softens the jump at rest. N and My do
  * not depend on the kinematics.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +24,8 @@ struct shimmy_friction {
     contact_shape shape;            /* for p and the aspect of the spot it was made for */
     contact_table *table;           /* SHIMMY_FRICTION_TABLE only */
 };
+
+static int imax(int a, int b) { return a > b ? a : b; }
 
 static const char *const method_names[] = {"exact", "table", "pade", "ellipsoid"};
 
@@ -53,6 +56,12 @@ int shimmy_spot_check(const shimmy_spot *s, shimmy_error *err)
     if (!(s->b > 0.0) || !isfinite(s->b))
         return shimmy_error_set(err, SHIMMY_EINVAL, "spot: b = %g: expected a finite semi-axis > 0 m",
                                 s->b);
+    if (!(s->b / s->a >= 1.0 / CONTACT_ASPECT_LIMIT) || !(s->b / s->a <= CONTACT_ASPECT_LIMIT))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "spot: b/a = %g/%g = %g: expected %g <= b/a <= %g (a spot more "
+                                "elongated is a line contact)",
+                                s->b, s->a, s->b / s->a, 1.0 / CONTACT_ASPECT_LIMIT,
+                                CONTACT_ASPECT_LIMIT);
     if (!(s->f1 > 0.0) || !isfinite(s->f1))
         return shimmy_error_set(err, SHIMMY_EINVAL, "spot: f1 = %g: expected a finite friction coefficient > 0",
                                 s->f1);
@@ -70,6 +79,11 @@ int shimmy_spot_check(const shimmy_spot *s, shimmy_error *err)
     if (!(s->delta >= 0.0) || !isfinite(s->delta))
         return shimmy_error_set(err, SHIMMY_EINVAL, "spot: delta = %g: expected a finite regularisation speed >= 0 m/s",
                                 s->delta);
+    /* the resultants are at most ~ f N max(a, b, 1) (|Mz| <= f N |xi|, My <= N a) */
+    if (!isfinite(4.0 * fmax(s->f1, s->f2) * s->N * fmax(1.0, fmax(s->a, s->b))))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "spot: f N a = %g x %g x %g overflows: expected finite resultants",
+                                fmax(s->f1, s->f2), s->N, fmax(s->a, s->b));
     switch (s->pressure) {
     case SHIMMY_PRESSURE_UNIFORM:
         if (s->exponent != 0.0)
@@ -95,18 +109,41 @@ int shimmy_spot_check(const shimmy_spot *s, shimmy_error *err)
     return SHIMMY_OK;
 }
 
-/* The regularisation of the file comment; returns 0 when there is no motion at all. */
-static int regularise(const shimmy_spot *spot, double v1, double v2, double omega,
+/* The kinematics (v1, v2, aw = a omega) as the laws take them: divided by 2^k when the largest
+ * component is beyond 2^+-500, so that no square overflows or underflows (exact; the moments
+ * depend on the direction alone). Returns k. */
+static int kinematics(const shimmy_spot *spot, double *v1, double *v2, double omega, double *aw)
+{
+    int k = INT_MIN;
+    const double c[3] = {*v1, *v2, omega};
+    for (int i = 0; i < 3; i++)
+        if (c[i] != 0.0)
+            k = imax(k, ilogb(c[i]) + (i == 2 ? ilogb(spot->a) : 0));
+    if (k == INT_MIN || (k >= -500 && k <= 500)) {
+        *aw = spot->a * omega;
+        return 0;
+    }
+    *v1 = ldexp(*v1, -k);
+    *v2 = ldexp(*v2, -k);
+    /* a omega itself may overflow (then a 2^-k omega cannot) */
+    *aw = isfinite(spot->a * omega) ? ldexp(spot->a * omega, -k) : ldexp(spot->a, -k) * omega;
+    return k;
+}
+
+/* The regularisation of the file comment for kinematics scaled by 2^-k; returns 0 when there
+ * is no motion at all. */
+static int regularise(const shimmy_spot *spot, double v1, double v2, double aw, int k,
                       shimmy_contact_load *out)
 {
-    const double aw = spot->a * omega;
     const double q = sqrt(v1 * v1 + v2 * v2 + aw * aw);
     if (!(q > 0.0)) {
         out->F1 = out->F2 = out->Mz = 0.0;
         return 0;
     }
     if (spot->delta > 0.0) {
-        const double s = q / sqrt(q * q + spot->delta * spot->delta);
+        /* q / sqrt(q^2 + delta^2), in the scaled q when k != 0 */
+        const double s = k == 0 ? q / sqrt(q * q + spot->delta * spot->delta)
+                                : 1.0 / hypot(1.0, ldexp(spot->delta / q, -k));
         out->F1 *= s;
         out->F2 *= s;
         out->Mz *= s;
@@ -130,7 +167,8 @@ int shimmy_contact_exact(const shimmy_spot *spot, double v1, double v2, double o
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "contact: kinematics (v1, v2, omega) = (%g, %g, %g): expected finite values",
                                 v1, v2, omega);
-    const double aw = spot->a * omega;
+    double aw;
+    const int k = kinematics(spot, &v1, &v2, omega, &aw);
     if (v1 == 0.0 && v2 == 0.0 && aw == 0.0) {
         no_friction(spot, out);
         return SHIMMY_OK;
@@ -140,7 +178,7 @@ int shimmy_contact_exact(const shimmy_spot *spot, double v1, double v2, double o
     contact_shape_init(&shape, spot->b / spot->a, spot->exponent);
     contact_moments_exact(&shape, v1, v2, aw, m);
     contact_load_from_moments(spot, m, out);
-    regularise(spot, v1, v2, omega, out);
+    regularise(spot, v1, v2, aw, k, out);
     return SHIMMY_OK;
 }
 
@@ -160,6 +198,10 @@ int shimmy_friction_make(shimmy_friction_method method, const shimmy_spot *spot,
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "friction: aspect range [%g, %g]: expected 0 < aspect_min <= aspect_max",
                                 aspect_min, aspect_max);
+    status = contact_check_aspects(method, fmin(aspect_min, spot->b / spot->a),
+                                   fmax(aspect_max, spot->b / spot->a), err);
+    if (status)
+        return status;
     shimmy_friction *fr = calloc(1, sizeof *fr);
     if (!fr)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "friction: out of memory");
@@ -198,7 +240,8 @@ shimmy_friction_method shimmy_friction_get_method(const shimmy_friction *frictio
 void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *spot, double v1,
                           double v2, double omega, shimmy_contact_load *out)
 {
-    const double aw = spot->a * omega;
+    double aw;
+    const int k = kinematics(spot, &v1, &v2, omega, &aw);
     if (v1 == 0.0 && v2 == 0.0 && aw == 0.0) {
         no_friction(spot, out);
         return;
@@ -235,7 +278,21 @@ void shimmy_friction_eval(const shimmy_friction *friction, const shimmy_spot *sp
         break;
     }
     contact_load_from_moments(spot, m, out);
-    regularise(spot, v1, v2, omega, out);
+    regularise(spot, v1, v2, aw, k, out);
+}
+
+int contact_check_aspects(shimmy_friction_method method, double lo, double hi,
+                          shimmy_error *err)
+{
+    double mlo, mhi;
+    const char *why = contact_method_aspects(method, &mlo, &mhi);
+    if (lo >= mlo && hi <= mhi)
+        return SHIMMY_OK;
+    return shimmy_error_set(err, SHIMMY_EINVAL,
+                            "friction: method = %s with b/a from %g to %g: %s for %g <= b/a <= %g "
+                            "only: expected b/a there, or method = exact (%g <= b/a <= %g)",
+                            method_names[method], lo, hi, why ? why : "it is made", mlo, mhi,
+                            1.0 / CONTACT_ASPECT_LIMIT, CONTACT_ASPECT_LIMIT);
 }
 
 int contact_check_law(const shimmy_friction *friction, const shimmy_spot *spot,
@@ -249,6 +306,9 @@ int contact_check_law(const shimmy_friction *friction, const shimmy_spot *spot,
                                 "spot: pressure exponent %g: the %s law was prepared for %g",
                                 spot->exponent, method_names[friction->method], friction->p);
     const double aspect = spot->b / spot->a;
+    int rc = contact_check_aspects(friction->method, aspect, aspect, err);
+    if (rc)
+        return rc;
     /* the table is only exact inside the aspects it was built for: no silent clamp here */
     if (friction->method == SHIMMY_FRICTION_TABLE &&
         !(aspect >= friction->aspect_min && aspect <= friction->aspect_max))

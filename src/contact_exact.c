@@ -20,6 +20,12 @@
  * integrand is O(H^(2p+1)) small, which bounds how far the grading must go. Outside, the
  * substitution sin(tau) = sin(phi)/|Q| (c = sin phi, H = cos phi exactly) removes the
  * square-root end points at the tangents.
+ *
+ * Cost. Near-round spots use uniform panels inside u's analyticity strip and the peak of
+ * H^(2p+1); elongated ones (min(b/a, a/b) < ASPECT_GRADED) panels graded toward u's turn too,
+ * so the cost no longer grows with the aspect: at most 880 lines through Q for any b/a in
+ * [1e-3, 1e3], any p <= 50 and any Q (tests/test_contact_exact.c holds it under
+ * CONTACT_EXACT_MAX_NODES).
  */
 #include <math.h>
 
@@ -37,6 +43,10 @@ static const double gl_w[5] = {0.29552422471475293, 0.26926671930999624, 0.21908
 /* Longest panel, and longest in terms of the singularity of u(t) for aspect != 1, which lies
  * at imaginary distance atanh(min(aspect, 1/aspect)) from the real t axis. */
 #define PANEL_MAX (PI / 4.0)
+/* Below this min(b/a, a/b) the panels are graded toward u's turn instead (see below). */
+#define ASPECT_GRADED 0.25
+/* Panel length times sqrt(2p+1) for peaked pressure (uniform panels). */
+#define PEAK_PANELS 1.6
 
 typedef struct {
     double aspect, p, beta0, beta2;
@@ -45,6 +55,7 @@ typedef struct {
     double ct, st;     /* direction of Q (1, 0 when Q = 0) */
     double q;          /* |Q| */
     double sum[CONTACT_NMOMENTS];
+    int nodes;         /* lines through Q summed (accumulate calls) */
 } exact_ctx;
 
 static double pow_h(const exact_ctx *x, double H)
@@ -64,6 +75,7 @@ static void accumulate(exact_ctx *x, double ctau, double stau, double c, double 
                        double wt)
 {
     const double A = x->aspect;
+    x->nodes++;
     const double cost = x->ct * ctau - x->st * stau;
     const double sint = x->st * ctau + x->ct * stau;
     /* unit sliding direction, physical frame */
@@ -145,22 +157,121 @@ static void integrate(exact_ctx *x, double d, double lmax, int inside)
     }
 }
 
-void contact_moments_exact(const contact_shape *shape, double v1, double v2, double aw,
-                           double m[CONTACT_NMOMENTS])
+/* ---- elongated spots: panels graded toward every feature ----
+ * For b/a far from 1 the direction u(t) turns within |t - t0| ~ min(b/a, a/b) of one angle t0
+ * per half turn (sin t0 = 0 for b > a, cos t0 = 0 for b < a). Uniform panels short enough for
+ * that would cost ~ 1/min(b/a, a/b); panels graded geometrically toward t0 (and toward the
+ * edge feature above) cost ~ log of it, and nothing finer than FEATURE_MIN is resolved: a
+ * feature that narrow moves the moments by its width, below rounding. */
+
+#define FEATURE_MIN 1e-13
+/* Longest graded panel: u varies like 1/|t - t0| away from its turn, and H^(2p+1) is peaked
+ * for large p; 0.1 holds both to rounding (3e-15 on the moments up to p = 50). */
+#define GRADED_PANEL_MAX 0.1
+#define MAX_FEATURES 4
+
+/* A point the panels are graded toward: the first panel beside it is `scale` long, the next
+ * ones `growth` times longer than the one before. */
+typedef struct {
+    double at, scale, growth;
+} feature;
+
+/* Length of the panel starting at x: the shortest any feature asks for, none past one ahead. */
+static double panel_length(double x, const feature *f, int nf, double lmax)
+{
+    double len = lmax;
+    for (int j = 0; j < nf; j++) {
+        const double s = f[j].scale, g = f[j].growth, dist = f[j].at - x;
+        if (dist > 1e-2 * s) { /* ahead: shrink toward it, end on it */
+            double l = fmax(s, dist * (g - 1.0) / g);
+            if (l > dist - 0.5 * s)
+                l = dist;
+            len = fmin(len, l);
+        } else { /* beside or behind: grow away from it */
+            len = fmin(len, fmax(s, (g - 1.0) * fabs(dist)));
+        }
+    }
+    return len;
+}
+
+/* Gauss-Legendre panels over [lo, hi] graded toward the features; nodes_inside/outside. */
+static void integrate_graded(exact_ctx *x, double lo, double hi, const feature *f, int nf,
+                             int inside)
+{
+    double a = lo;
+    /* every panel is >= FEATURE_MIN long, so this ends; the cap only guards the arithmetic */
+    for (int panels = 0; a < hi && panels < 4096; panels++) {
+        double b = a + panel_length(a, f, nf, GRADED_PANEL_MAX);
+        if (b > hi || hi - b < 1e-3 * GRADED_PANEL_MAX)
+            b = hi;
+        const double c = 0.5 * (a + b), r = 0.5 * (b - a);
+        for (int k = 0; k < 5; k++) {
+            const double dx = r * gl_x[k], w = r * gl_w[k];
+            if (inside) {
+                node_inside(x, c + dx, w);
+                node_inside(x, c - dx, w);
+            } else {
+                node_outside(x, c + dx, w);
+                node_outside(x, c - dx, w);
+            }
+        }
+        a = b;
+    }
+}
+
+/* The angle t0 (mod pi) where u(t) turns, and the width of the turn. */
+static double turn_angle(double aspect, double *width)
+{
+    *width = fmax(fmin(aspect, 1.0 / aspect), FEATURE_MIN);
+    return aspect > 1.0 ? 0.0 : HALF_PI;
+}
+
+/* Q inside: x in [-pi/2, pi/2] with t = theta + pi/2 + x; the edge feature at x = 0. */
+static void graded_inside(exact_ctx *x, double d)
+{
+    double w;
+    const double t0 = turn_angle(x->aspect, &w), theta = atan2(x->st, x->ct);
+    const double x0 = remainder(t0 - theta - HALF_PI, PI);
+    const feature f[MAX_FEATURES] = {
+        {0.0, d, 3.0}, {x0 - PI, w, 2.0}, {x0, w, 2.0}, {x0 + PI, w, 2.0}};
+    integrate_graded(x, -HALF_PI, HALF_PI, f, 4, 1);
+}
+
+/* Q outside: y in [0, pi/2], sin tau = +-cos(y)/|Q| on the two sides; the tangent at y = 0. */
+static void graded_outside(exact_ctx *x, double d)
+{
+    double w;
+    const double t0 = turn_angle(x->aspect, &w), theta = atan2(x->st, x->ct), q = x->q;
+    const double tau0 = remainder(t0 - theta, PI), s = fabs(sin(tau0)) * q;
+    feature f[2] = {{0.0, d, 3.0}, {0.0, 0.0, 2.0}};
+    int nf = 1;
+    if (s <= 1.0) { /* the turn lies on the lines through Q that cross the spot */
+        const double y0 = acos(s), ct = cos(tau0);
+        /* dy/dtau = |Q| cos(tau) / sin(y); quadratic in y near the tangent (y0 -> 0) */
+        const double wy = fmin(w * q * ct / fmax(sin(y0), 1e-300), sqrt(2.0 * w * q * ct));
+        f[1].at = y0;
+        f[1].scale = fmin(fmax(wy, FEATURE_MIN), PANEL_MAX);
+        nf = 2;
+    }
+    integrate_graded(x, 0.0, HALF_PI, f, nf, 0);
+}
+
+int contact_moments_exact(const contact_shape *shape, double v1, double v2, double aw,
+                          double m[CONTACT_NMOMENTS])
 {
     const double A = shape->aspect, p = shape->p;
     const double vc = hypot(v1, v2);
     for (int k = 0; k < CONTACT_NMOMENTS; k++)
         m[k] = 0.0;
     if (!(vc > 0.0) && !(fabs(aw) > 0.0))
-        return;
+        return 0;
     /* Pure sliding (P at infinity), closed form; the neglected terms are O(|aw|/|v_c|). */
     if (fabs(aw) <= 1e-15 * vc) {
         const double e1 = v1 / vc, e2 = v2 / vc;
         m[0] = e1;
         m[1] = e2;
         m[7] = e2 / (2.0 * (p + 2.0)); /* int xi1^2 sigma0 dS / (N a^2) */
-        return;
+        return 0;
     }
     exact_ctx x;
     x.aspect = A;
@@ -180,21 +291,35 @@ void contact_moments_exact(const contact_shape *shape, double v1, double v2, dou
     }
     for (int k = 0; k < CONTACT_NMOMENTS; k++)
         x.sum[k] = 0.0;
+    x.nodes = 0;
 
     /* Below d_min the integrand is O(d^(2p+1)) on an interval O(d): nothing left to resolve. */
     const double d_min = pow(1e-17, 1.0 / (2.0 * p + 2.0));
     const double amin = fmin(A, 1.0 / A);
-    const double lmax = amin < 1.0 ? fmin(PANEL_MAX, atanh(amin)) : PANEL_MAX;
+    /* within u's analyticity strip, and within the width ~ 1/sqrt(2p+1) of the peak of
+     * H^(2p+1) (p > 1.58 only: p <= 1 keeps pi/4) */
+    const double lmax = fmin(fmin(PANEL_MAX, amin < 1.0 ? atanh(amin) : PANEL_MAX),
+                             PEAK_PANELS / sqrt(2.0 * p + 1.0));
     const double q = x.q;
+    /* near-round spots: uniform panels within u's analyticity strip; elongated: graded */
+    const int graded = amin < ASPECT_GRADED;
     if (q <= 1.0) {
         const double eps = sqrt((1.0 - q) * (1.0 + q));
-        const double d = q > 0.0 ? asinh(eps / q) : HALF_PI;
-        integrate(&x, fmax(d, d_min), lmax, 1);
+        const double d = fmax(q > 0.0 ? asinh(eps / q) : HALF_PI, d_min);
+        if (graded)
+            graded_inside(&x, d);
+        else
+            integrate(&x, d, lmax, 1);
     } else {
         const double eps = sqrt((q - 1.0) * (q + 1.0));
-        integrate(&x, fmax(asinh(eps), d_min), lmax, 0);
+        const double d = fmax(asinh(eps), d_min);
+        if (graded)
+            graded_outside(&x, d);
+        else
+            integrate(&x, d, lmax, 0);
     }
     const double scale = (p + 1.0) / PI; /* aspect * norm */
     for (int k = 0; k < CONTACT_NMOMENTS; k++)
         m[k] = scale * x.sum[k];
+    return x.nodes;
 }

@@ -45,9 +45,26 @@ void contact_shape_init(contact_shape *shape, double aspect, double p);
 /* Fill shape->law from its aspect, p, beta0, beta2 and norm. */
 void contact_law_constants_init(contact_shape *shape);
 
-/* Exact moments for kinematics (v1, v2, aw = a*omega), not all zero. */
-void contact_moments_exact(const contact_shape *shape, double v1, double v2, double aw,
-                           double m[CONTACT_NMOMENTS]);
+/* Exact moments for kinematics (v1, v2, aw = a*omega), not all zero; returns the number of
+ * lines through the centre it summed (its cost, at most CONTACT_EXACT_MAX_NODES). Each
+ * component should be within 2^+-500 of the largest (contact.c scales them). */
+int contact_moments_exact(const contact_shape *shape, double v1, double v2, double aw,
+                          double m[CONTACT_NMOMENTS]);
+
+/* The bounds every spot is held to: b/a within [1/ASPECT_LIMIT, ASPECT_LIMIT] (beyond, a line
+ * contact). */
+#define CONTACT_ASPECT_LIMIT 1000.0
+
+/* The b/a a method takes, and why (NULL: any the spot allows): the table where its capped
+ * grids hold 1e-4 f N (tests/test_contact_table.c: 2e-5 at 0.05, 9e-5 at 5, 2e-4 at 10), the
+ * Pade law where it dissipates (measured for 0.3 <= b/a <= 18; not at 0.25 nor 20). */
+const char *contact_method_aspects(shimmy_friction_method method, double *lo, double *hi);
+
+/* SHIMMY_EINVAL, naming the range and the reason, unless method takes b/a in [lo, hi]. */
+int contact_check_aspects(shimmy_friction_method method, double lo, double hi,
+                          shimmy_error *err);
+/* The most lines through Q one exact evaluation sums, for any spot the limits allow. */
+#define CONTACT_EXACT_MAX_NODES 1000
 
 /* Resultants from moments for an actual spot (applies f, N, a, h; adds N and My). */
 void contact_load_from_moments(const shimmy_spot *spot, const double m[CONTACT_NMOMENTS],

@@ -8,10 +8,11 @@
 #include <unistd.h>
 
 #include "format_internal.h"
+#include "io_internal.h"
 #include "shimmy.h"
 
 #define CURVE_POINTS 241
-enum { NMETHOD = 4, LINE_MAX_CHARS = 4096 };
+enum { NMETHOD = 4, LINE_MAX_CHARS = 4095 }; /* a CSV line's characters, its end not counted */
 
 void shimmy_kinematics_free(shimmy_kinematics *k)
 {
@@ -99,17 +100,46 @@ static int read_line(char *line, const char *name, long lineno, shimmy_kinematic
     return SHIMMY_OK;
 }
 
+/* One line into buf (LINE_MAX_CHARS + 3 bytes), its end kept: the bytes read, or -1 at the end
+ * of the input. *nul is the column of its first NUL byte (0: none); *longer tells a line of more
+ * than LINE_MAX_CHARS characters before its end, LF or CRLF alike (fgets could tell neither: a
+ * NUL cuts its string, and its buffer holds one character less before a CRLF). */
+static long next_line(FILE *in, char *buf, size_t *nul, int *longer)
+{
+    size_t n = 0;
+    int c = EOF;
+    *nul = 0;
+    while (n < LINE_MAX_CHARS + 2 && (c = getc(in)) != EOF) {
+        if (c == '\0' && !*nul)
+            *nul = n + 1;
+        buf[n++] = (char)c;
+        if (c == '\n')
+            break;
+    }
+    buf[n] = '\0';
+    size_t end = n > 0 && buf[n - 1] == '\n' ? 1 + (n > 1 && buf[n - 2] == '\r') : 0;
+    *longer = n - end > LINE_MAX_CHARS;
+    return n == 0 && c == EOF ? -1 : (long)n;
+}
+
 int shimmy_kinematics_read(FILE *in, const char *name, shimmy_kinematics *k, shimmy_error *err)
 {
-    char line[LINE_MAX_CHARS];
+    char buf[LINE_MAX_CHARS + 3];
     long lineno = 0;
-    int header = 0, rc = SHIMMY_OK;
+    int header = 0, rc = SHIMMY_OK, longer;
+    size_t nul;
     memset(k, 0, sizeof *k);
-    while (!rc && fgets(line, sizeof line, in)) {
-        lineno++;
-        if (!strchr(line, '\n') && !feof(in))
-            rc = shimmy_error_set(err, SHIMMY_EINVAL, "%s line %ld: longer than %zu characters",
-                                  name, lineno, sizeof line - 1);
+    while (!rc && next_line(in, buf, &nul, &longer) >= 0) {
+        /* a UTF-8 byte order mark opens the file only (as the INI reader takes it) */
+        char *line = ++lineno == 1 && !strncmp(buf, "\xEF\xBB\xBF", 3) ? buf + 3 : buf;
+        if (nul)
+            rc = shimmy_error_set(err, SHIMMY_EINVAL,
+                                  "%s line %ld, column %zu: a NUL byte: expected text (%s)", name,
+                                  lineno, nul, header ? "rows v1,v2,omega" : "the header");
+        else if (longer)
+            rc = shimmy_error_set(err, SHIMMY_EINVAL,
+                                  "%s line %ld: longer than %d characters: expected shorter lines",
+                                  name, lineno, LINE_MAX_CHARS);
         else if (header)
             rc = read_line(line, name, lineno, k, err);
         else if (!is_header(trim(line)))
@@ -195,8 +225,7 @@ static int plot_curves(const char *dir, const char *csv, const shimmy_spot *spot
     snprintf(png[0], sizeof png[0], "%s/curves.png", dir);
     snprintf(png[1], sizeof png[1], "%s/curves_error.png", dir);
     for (int i = 0; i < 2; i++) {
-        const int n = snprintf(tmp[i], sizeof tmp[i], "%s.%ld.tmp", png[i], (long)getpid());
-        if (n < 0 || (size_t)n >= sizeof tmp[i] ||
+        if (io_temp_name(png[i], tmp[i], sizeof tmp[i]) ||
             shimmy_gnuplot_quote(q_tmp[i], sizeof q_tmp[i], tmp[i]))
             return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long for the plot script",
                                     dir);
@@ -261,6 +290,10 @@ int shimmy_write_contact_curves(const char *dir, const shimmy_spot *spot_cfg, sh
     spot.delta = 0.0; /* the laws themselves */
     if (strlen(dir) > 4000)
         return shimmy_error_set(err, SHIMMY_EINVAL, "curves: directory name too long");
+    if (strpbrk(dir, "\n\r")) /* found before curves.csv is written, not at the plots */
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "curves: directory '%s' holds a line break, which gnuplot cannot "
+                                "take in a file name: expected one line", dir);
     int rc = shimmy_mkdir_p(dir, err);
     shimmy_friction *fr[NMETHOD] = {0};
     const double aspect = spot.b / spot.a;

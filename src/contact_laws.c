@@ -151,11 +151,15 @@ void contact_pade_moments(const contact_shape *shape, double v1, double v2, doub
     const contact_law_constants k = shape->law;
     normalise(&v1, &v2, &aw);
     const double u2 = v1 * v1 + v2 * v2, u = sqrt(u2), z = fabs(aw);
-    const double Q = k.I11 * v1 * v1 + k.I22 * v2 * v2, Tt = k.T1 + k.T2;
-    const double Cu = u > 0.0 ? Tt * u2 * u / Q : 0.0;
+    const double Tt = k.T1 + k.T2;
+    /* u^3 / (I11 v1^2 + I22 v2^2) and its split, in the direction (c, s) of v so that a slip
+     * far smaller than the spin (u^2 underflowing) does not make 0/0 */
+    const double uh = hypot(v1, v2), c = uh > 0.0 ? v1 / uh : 0.0, sn = uh > 0.0 ? v2 / uh : 0.0;
+    const double Qd = k.I11 * c * c + k.I22 * sn * sn;
+    const double Cu = uh > 0.0 ? Tt * uh / Qd : 0.0;
     /* torque shares of m2, m3: pure-spin split (T2, T1) blended into the pure-sliding one */
     const double beta = Cu / (z + Cu);
-    const double g2 = u > 0.0 ? Tt * k.I22 * v2 * v2 / Q : 0.0, g1 = Tt - g2;
+    const double g2 = uh > 0.0 ? Tt * k.I22 * sn * sn / Qd : 0.0, g1 = Tt - g2;
     const double d = 1.0 / (z + Cu);
     const double q4 = (u2 + z * z) * (u2 + z * z);
     m[0] = v1 / (u + z / k.S11);
@@ -164,7 +168,7 @@ void contact_pade_moments(const contact_shape *shape, double v1, double v2, doub
     m[3] = aw * d * ((1.0 - beta) * k.T1 + beta * g1);
     m[4] = -v1 * v2 * aw * (k.I11 * u + k.L4 * z) / q4;
     m[5] = m[3]; /* the same integral as m3 */
-    m[6] = u > 0.0 ? v2 * aw * aw * (k.K12 * z + k.J * (u2 - 3.0 * v1 * v1) / u) / q4 : 0.0;
+    m[6] = v2 * aw * aw * (k.K12 * z + k.J * uh * (1.0 - 3.0 * c * c)) / q4;
     m[7] = v2 / (u / k.I11 + z / k.K12);
 }
 

@@ -42,3 +42,19 @@ void contact_load_from_moments(const shimmy_spot *spot, const double m[CONTACT_N
     out->My = -spot->h * N * a * a / (2.0 * (spot->exponent + 2.0)); /* eq. 15 */
 }
 
+const char *contact_method_aspects(shimmy_friction_method method, double *lo, double *hi)
+{
+    *lo = 1.0 / CONTACT_ASPECT_LIMIT;
+    *hi = CONTACT_ASPECT_LIMIT;
+    if (method == SHIMMY_FRICTION_TABLE) {
+        *lo = 0.05;
+        *hi = 5.0;
+        return "the table holds 1e-4 f N";
+    }
+    if (method == SHIMMY_FRICTION_PADE) {
+        *lo = 0.4;
+        *hi = 10.0;
+        return "the Pade law dissipates";
+    }
+    return NULL;
+}

@@ -147,6 +147,13 @@ int contact_table_make(double aspect_min, double aspect_max, double p, contact_t
                                 "friction table: need 0 < aspect_min <= aspect_max and p >= 0 "
                                 "(got aspects %g..%g, p = %g)",
                                 aspect_min, aspect_max, p);
+    /* beyond, grid_size's capped grids lose accuracy (contact_internal.h) */
+    double lo, hi;
+    const char *why = contact_method_aspects(SHIMMY_FRICTION_TABLE, &lo, &hi);
+    if (!(aspect_min >= lo && aspect_max <= hi))
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "friction table: b/a from %g to %g: %s for %g <= b/a <= %g only",
+                                aspect_min, aspect_max, why, lo, hi);
     contact_table *tb = calloc(1, sizeof *tb);
     if (!tb)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "friction table: out of memory");

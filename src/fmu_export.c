@@ -213,35 +213,21 @@ static int zip_write(const char *path, const zip_entry *e, int n, shimmy_error *
     return SHIMMY_OK;
 }
 
-/* The directory of a path, synced after the rename so that the name is durable. */
-static void sync_dir(const char *path)
-{
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *(slash == dir ? slash + 1 : slash) = 0;
-    int fd = open(slash ? dir : ".", O_RDONLY);
-    if (fd >= 0) {
-        fsync(fd);
-        close(fd);
-    }
-}
-
+/* Zipped to path's temporary name (synced), renamed, its directory synced (io.c). */
 static int pack(const char *path, const zip_entry *e, int n, shimmy_error *err)
 {
     char tmp[4200];
-    if (snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid()) >= (int)sizeof tmp)
+    if (io_temp_name(path, tmp, sizeof tmp) != 0)
         return shimmy_error_set(err, SHIMMY_EINVAL, "fmu: output path too long: %s", path);
+    io_remove_stale(path); /* what killed runs left under this name */
+    io_track_temp(tmp);
     int rc = zip_write(tmp, e, n, err);
-    if (!rc && rename(tmp, path) != 0)
-        rc = shimmy_error_set(err, SHIMMY_EIO, "fmu: cannot rename %s to %s: %s", tmp, path,
-                              strerror(errno));
-    if (rc)
+    if (rc) {
         remove(tmp);
-    else
-        sync_dir(path);
-    return rc;
+        io_untrack_temp(tmp);
+        return rc;
+    }
+    return io_rename_durable(tmp, path, err);
 }
 
 int shimmy_fmu_export(const shimmy_config *cfg, const shimmy_fmu_options *opt, const char *path,

@@ -246,7 +246,8 @@ static int plot_root_locus(const char *dir, const shimmy_config *cfg, const shim
     if ((rc = join(csv, sizeof csv, dir, "eigenvalues.csv", err)) ||
         (rc = join(png, sizeof png, dir, "root_locus.png", err)))
         return rc;
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
+    if (io_temp_name(png, tmp, sizeof tmp))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", png);
     char qcsv[8600] = "", qtmp[8700] = "";
     if (shimmy_gnuplot_quote(qcsv, sizeof qcsv, csv) ||
         shimmy_gnuplot_quote(qtmp, sizeof qtmp, tmp))
@@ -268,7 +269,8 @@ static int plot_map(const char *dir, const shimmy_stability_map *map, shimmy_err
         (rc = join(bnd, sizeof bnd, dir, "stability_boundary.csv", err)) ||
         (rc = join(png, sizeof png, dir, "stability_map.png", err)))
         return rc;
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
+    if (io_temp_name(png, tmp, sizeof tmp))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", png);
     char qg[8600] = "", qb[8600] = "", qt[8700] = "", qk[600] = "";
     if (shimmy_gnuplot_quote(qg, sizeof qg, grid) || shimmy_gnuplot_quote(qb, sizeof qb, bnd) ||
         shimmy_gnuplot_quote(qt, sizeof qt, tmp) || shimmy_gnuplot_quote(qk, sizeof qk, map->key))

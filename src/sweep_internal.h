@@ -80,9 +80,13 @@ int sweep_case_digit(const shimmy_sweep *s, size_t index, int axis);
 /* DIR/journal.csv for rank 0, DIR/journal.R.csv for rank R; 0 if the path does not fit. */
 int sweep_journal_name(const char *dir, int rank, char *buf, size_t n);
 
-/* Create a journal holding only its header, atomically (temp, fsync, rename). */
-int sweep_journal_create(const shimmy_sweep *s, const char *dir, const char *path,
-                         shimmy_error *err);
+/* Create a journal holding only its header, atomically and durably (temp, fsync, rename, sync
+ * of the directory), removing what a run killed while it made one left. */
+int sweep_journal_create(const shimmy_sweep *s, const char *path, shimmy_error *err);
+
+/* Whether path is no journal yet: missing, or ending before its header does (0 bytes: it holds
+ * no case, and sweep_journal_create writes it anew). */
+int sweep_journal_headerless(const shimmy_sweep *s, const char *path);
 
 /* One journal line with its checksum and newline into buf; returns its length. */
 size_t sweep_journal_line(char *buf, size_t n, size_t index, int status,

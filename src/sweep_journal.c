@@ -12,6 +12,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "io_internal.h"
 #include "summary_fields.h"
 #include "sweep_internal.h"
 
@@ -70,24 +71,19 @@ int sweep_write_all(int fd, const char *p, size_t n)
     return 0;
 }
 
-static void fsync_dir(const char *dir)
-{
-    int fd = open(dir, O_RDONLY | O_CLOEXEC);
-    if (fd >= 0) {
-        fsync(fd);
-        close(fd);
-    }
-}
-
-int sweep_journal_create(const shimmy_sweep *s, const char *dir, const char *path,
-                         shimmy_error *err)
+int sweep_journal_create(const shimmy_sweep *s, const char *path, shimmy_error *err)
 {
     char *h = header_text(s);
     if (!h)
         return shimmy_error_set(err, SHIMMY_ENOMEM, "sweep: out of memory");
     size_t n = strlen(h);
     char tmp[SWEEP_PATH_MAX + 32];
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid());
+    if (io_temp_name(path, tmp, sizeof tmp)) {
+        free(h);
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", path);
+    }
+    io_remove_stale(path); /* what a run killed while it made this journal left */
+    io_track_temp(tmp);
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     int rc = SHIMMY_OK;
     if (fd < 0 || sweep_write_all(fd, h, n) != 0 || fsync(fd) != 0)
@@ -100,7 +96,8 @@ int sweep_journal_create(const shimmy_sweep *s, const char *dir, const char *pat
     if (rc != SHIMMY_OK)
         remove(tmp);
     else
-        fsync_dir(dir);
+        io_sync_dir(path);
+    io_untrack_temp(tmp);
     free(h);
     return rc;
 }
@@ -176,9 +173,11 @@ static int journal_parse(const char *p, size_t ncases, size_t *index, case_resul
 }
 
 /* The journal's header is this sweep's: else say which header line differs (base, a vary
- * spec or the case count). Leaves f after the header. */
+ * spec or the case count). Leaves f after the header. A file that ends before its header does
+ * (0 bytes: made by hand, or by a crash that kept a name and lost its data) holds no case:
+ * *headerless, not an error, and no line of it is read. */
 static int header_check(const shimmy_sweep *s, const char *path, FILE *f, size_t *hlen,
-                        shimmy_error *err)
+                        int *headerless, shimmy_error *err)
 {
     char *want = header_text(s);
     if (!want)
@@ -190,10 +189,13 @@ static int header_check(const shimmy_sweep *s, const char *path, FILE *f, size_t
     if (head)
         head[len] = '\0';
     int rc = SHIMMY_OK;
+    *headerless = head && !ferror(f) && len < hn && memcmp(head, want, len) == 0;
     if (!head)
         rc = shimmy_error_set(err, SHIMMY_ENOMEM, "%s: out of memory", path);
     else if (ferror(f))
         rc = shimmy_error_set(err, SHIMMY_EIO, "%s: read error", path);
+    else if (*headerless)
+        rc = SHIMMY_OK;
     else if (len < hn || memcmp(head, want, hn) != 0) {
         const char *a = head, *b = want;
         int line = 1;
@@ -262,15 +264,16 @@ static void records_read(const shimmy_sweep *s, FILE *f, off_t start, case_resul
  * tail so appends start clean. Streamed line by line: a journal of millions of cases is never
  * held whole. */
 static int journal_read(const shimmy_sweep *s, const char *path, int repair, case_result *results,
-                        size_t *nfound, shimmy_sweep_report *rep, shimmy_error *err)
+                        size_t *nfound, int *headerless, shimmy_sweep_report *rep,
+                        shimmy_error *err)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
         return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot read: %s", path, strerror(errno));
     size_t hn = 0;
-    int rc = header_check(s, path, f, &hn, err);
+    int rc = header_check(s, path, f, &hn, headerless, err);
     off_t good_end = (off_t)hn, end = (off_t)hn;
-    if (rc == SHIMMY_OK)
+    if (rc == SHIMMY_OK && !*headerless)
         records_read(s, f, (off_t)hn, results, nfound, rep, &good_end, &end);
     if (rc == SHIMMY_OK && ferror(f))
         rc = shimmy_error_set(err, SHIMMY_EIO, "%s: read error", path);
@@ -282,6 +285,19 @@ static int journal_read(const shimmy_sweep *s, const char *path, int repair, cas
                                   strerror(errno));
     }
     return rc;
+}
+
+int sweep_journal_headerless(const shimmy_sweep *s, const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return errno == ENOENT;
+    size_t hn;
+    int headerless = 0;
+    shimmy_error ignored;
+    header_check(s, path, f, &hn, &headerless, &ignored);
+    fclose(f);
+    return headerless;
 }
 
 /* Ranks of the journals in dir, sorted (malloc'd into *ranks). */
@@ -330,10 +346,11 @@ int sweep_journals_read(const shimmy_sweep *s, const char *dir, int repair, case
     int rc = journal_ranks(dir, &ranks, &nr, err);
     for (int i = 0; i < nr && rc == SHIMMY_OK; i++) {
         char path[SWEEP_PATH_MAX];
-        *any = 1;
+        int headerless = 0; /* no journal yet: plan_share writes its header */
         rc = sweep_journal_name(dir, ranks[i], path, sizeof path)
-                 ? journal_read(s, path, repair, results, nfound, rep, err)
+                 ? journal_read(s, path, repair, results, nfound, &headerless, rep, err)
                  : shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", dir);
+        *any = *any || !headerless;
     }
     free(ranks);
     return rc;

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io_internal.h"
 #include "sweep_internal.h"
 
 enum { LOADS_KINDS = 3 };
@@ -171,7 +172,8 @@ static int plot_envelope(const char *dir, const load_point *p, size_t n, const l
 {
     char png[SWEEP_PATH_MAX], tmp[SWEEP_PATH_MAX + 32], qtmp[2 * sizeof tmp + 2];
     snprintf(png, sizeof png, "%s/loads_envelope.png", dir);
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
+    if (io_temp_name(png, tmp, sizeof tmp))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", png);
     if (strpbrk(dir, "\n\r") || shimmy_gnuplot_quote(qtmp, sizeof qtmp, tmp) != SHIMMY_OK)
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s: a line break in the directory name", dir);
     sweep_text t = {0};

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io_internal.h"
 #include "summary_fields.h"
 #include "sweep_internal.h"
 
@@ -244,7 +245,8 @@ int sweep_write_plots(const shimmy_sweep *s, const char *dir, const case_result 
         return SHIMMY_OK;
     char png[SWEEP_PATH_MAX], tmp[SWEEP_PATH_MAX + 32], qtmp[2 * sizeof tmp + 2];
     snprintf(png, sizeof png, "%s/%s", dir, s->naxes == 1 ? "sweep.png" : "sweep_map.png");
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", png, (long)getpid());
+    if (io_temp_name(png, tmp, sizeof tmp))
+        return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", png);
     if (strpbrk(dir, "\n\r") || shimmy_gnuplot_quote(qtmp, sizeof qtmp, tmp) != SHIMMY_OK)
         return shimmy_error_set(err, SHIMMY_EINVAL,
                                 "%s: a line break in the directory name; no plots", dir);

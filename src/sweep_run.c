@@ -262,8 +262,8 @@ static int plan_share(sweep_state *st, shimmy_error *err)
     if (!sweep_journal_name(st->dir, st->rank, st->jpath, sizeof st->jpath))
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", st->dir);
     int rc = SHIMMY_OK;
-    if (access(st->jpath, F_OK) != 0)
-        rc = sweep_journal_create(st->s, st->dir, st->jpath, err);
+    if (sweep_journal_headerless(st->s, st->jpath)) /* missing, or empty: a new one */
+        rc = sweep_journal_create(st->s, st->jpath, err);
     if (rc == SHIMMY_OK && (st->fd = open(st->jpath, O_WRONLY | O_APPEND | O_CLOEXEC)) < 0)
         rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot open for appending: %s", st->jpath,
                               strerror(errno));
@@ -313,6 +313,10 @@ int shimmy_sweep_run(const shimmy_sweep *s, const char *dir, const shimmy_sweep_
         return rc;
     if (strlen(dir) > SWEEP_PATH_MAX - 64)
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", dir);
+    if (st.opt->plots && strpbrk(dir, "\n\r")) /* found before the journals, not at the plots */
+        return shimmy_error_set(err, SHIMMY_EINVAL,
+                                "sweep directory '%s' holds a line break, which gnuplot cannot "
+                                "take in a file name: expected one line, or no plots", dir);
     st.res = calloc(s->ncases, sizeof *st.res);
     st.done = calloc(s->ncases, 1);
     if (!st.res || !st.done)

@@ -344,13 +344,17 @@ int touchdown_run(const shimmy_model *model, const shimmy_sim_options *options, 
 {
     double wall0 = now_seconds();
     static const shimmy_sim_options no_options;
-    const shimmy_run *run = &shimmy_model_config(model)->run;
+    const shimmy_config *cfg = shimmy_model_config(model);
+    const shimmy_run *run = &cfg->run;
     /* rows are buffered: bound their number before converting it to size_t */
     if (!(run->t_end / run->output_step <= SIM_MAX_ROWS))
         return shimmy_error_set(err, SHIMMY_EINVAL,
-                                "[run]: t_end / output_step = %g output rows: expected at most %g "
-                                "(raise output_step)",
-                                run->t_end / run->output_step, (double)SIM_MAX_ROWS);
+                                "%s: [run] t_end = %g s with output_step = %g s gives %.3g output "
+                                "rows: expected at most %g (raise run.output_step or lower "
+                                "run.t_end)",
+                                cfg->source[0] ? cfg->source : "the configuration", run->t_end,
+                                run->output_step, run->t_end / run->output_step,
+                                (double)SIM_MAX_ROWS);
     run_samples r;
     memset(&r, 0, sizeof r);
     r.opt = options ? options : &no_options;

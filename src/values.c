@@ -2,6 +2,7 @@
  * (include/shimmy.h, "Value specs"). A range is kept as its ends and count; each value's text
  * is made when asked, so a long range costs no memory. */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,7 +19,9 @@ static int parse_number(const char *t, double *x)
     char *end;
     errno = 0;
     *x = strtod(t, &end);
-    return end != t && *end == '\0' && errno == 0 && isfinite(*x);
+    /* an underflow (a subnormal, or 0) is a number; an overflow is not */
+    return end != t && *end == '\0' && (errno == 0 || (errno == ERANGE && fabs(*x) < DBL_MIN)) &&
+           isfinite(*x);
 }
 
 /* Shortest text that reads back to x exactly (no exponent for ordinary magnitudes). */
@@ -83,6 +86,20 @@ static int parse_range(const char *spec, char *buf, shimmy_values *v, shimmy_err
     v->stop = stop;
     v->count = (int)cnt;
     return SHIMMY_OK;
+}
+
+/* Inner value i of a range, in 15 digits (as sweeps always named them). */
+static void range_text(const shimmy_values *v, int i, char *buf, size_t size)
+{
+    double x = v->start + (v->stop - v->start) * i / (v->count - 1);
+    /* ends near the largest double: (stop - start) i overflows; weigh the ends instead */
+    if (!isfinite(x)) {
+        const double t = (double)i / (v->count - 1);
+        x = v->start * (1.0 - t) + v->stop * t;
+    }
+    snprintf(buf, size, "%.15g", x);
+    if (!isfinite(strtod(buf, NULL))) /* 15 digits rounded past the largest double */
+        format_exact(buf, size, x);
 }
 
 /* v1,v2,...: one allocation, the pointers followed by the trimmed texts. */
@@ -172,7 +189,7 @@ const char *shimmy_values_text(const shimmy_values *v, int i, char *buf, size_t 
     else if (i == 0 || i == v->count - 1)
         format_exact(buf, size, i == 0 ? v->start : v->stop); /* the ends as given */
     else
-        snprintf(buf, size, "%.15g", v->start + (v->stop - v->start) * i / (v->count - 1));
+        range_text(v, i, buf, size);
     return buf;
 }
 

@@ -149,6 +149,11 @@ expect2 "--auto FOO=3" "'FOO': expected one of NTST" "$nose" --param nosegear.sp
 expect2 "--at 1,x" "expected up to 8 numbers" "$nose" --param nosegear.speed=1:2 --at 1,x
 expect2 "bad --set" "inertia_z.*expected a number" "$nose" --param nosegear.speed=1:2 --set nosegear.inertia_z=-5
 expect2 "RG-1 without --model" "expected --model" --param run.speed=1:100
+# a line break in --out: gnuplot cannot take it, refused before AUTO runs or anything is made
+"$bin" bifurcation "$nose" --param nosegear.speed=0.5:100 --out "$tmp/nl
+dir" > /dev/null 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--out .*: the name holds a line break" "$tmp/err" && [ ! -e "$tmp/nl" ] &&
+    ok || { bad "line break in --out: exit $rc"; cat "$tmp/err" >&2; }
 
 # ---- 7. No AUTO program: a failure with a message, nothing written.
 SHIMMY_AUTO_PROGRAM=/nonexistent/shimmy-auto "$bin" bifurcation "$nose" --param nosegear.speed=0.5:100 \

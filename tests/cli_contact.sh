@@ -71,6 +71,15 @@ expect_bad_row 'v1,v2,omega\n1,abc,3\n' 2
 expect_bad_row 'v1,v2,omega\n1,2,nan\n' 2
 expect_bad_row 'v1,v2,omega\n1,2,1e999\n' 2
 expect_bad_row 'x,y,z\n1,2,3\n' 1
+# a NUL byte is named as one, with its line and column (not as a long line)
+printf 'v1,v2,omega\n1,2,3\n1,\0002,3\n' | "$BIN" contact "$TMP/circle.ini" >"$TMP/o" 2>"$TMP/e"
+rc=$?
+[ $rc -eq 2 ] && grep -q "stdin line 3, column 3: a NUL byte" "$TMP/e" && ! grep -q longer "$TMP/e" && ok ||
+    bad "NUL byte: exit $rc, '$(cat "$TMP/e")'"
+# a UTF-8 byte order mark opens a file as the INI reader takes it (only at its start)
+printf '\357\273\277v1,v2,omega\r\n0,0,10\r\n' | "$BIN" contact "$TMP/circle.ini" >"$TMP/o" 2>"$TMP/e" &&
+    [ "$(wc -l <"$TMP/o")" -eq 2 ] && ok || bad "byte order mark refused: '$(cat "$TMP/e")'"
+expect_bad_row 'v1,v2,omega\n\357\273\2770,0,10\n' 2
 
 # usage errors: exit 2 and a message
 for args in "" "--method" "$TMP/circle.ini --method fast" "$TMP/circle.ini --bogus" \
@@ -95,6 +104,13 @@ for png in curves.png curves_error.png; do
     head -c 8 "$TMP/curves/sub/$png" 2>/dev/null | od -An -c | grep -q "P   N   G" && ok || bad "$png is not a PNG"
 done
 ls "$TMP/curves/sub" | grep -q tmp && bad "temporary files left" || ok
+# a line break in DIR: gnuplot cannot take it, refused before anything is made or written
+"$BIN" contact "$SRC/examples/rg1.ini" --curves "$TMP/nl
+dir" 2>"$TMP/e"
+rc=$?
+[ $rc -eq 2 ] && grep -q -- "--curves .*: the name holds a line break" "$TMP/e" && [ ! -e "$TMP/nl" ] &&
+    [ ! -e "$TMP/nl
+dir" ] && ok || bad "line break in --curves: exit $rc, '$(cat "$TMP/e")', $(ls "$TMP")"
 # the curves' exact column reaches the pure-spin and pure-sliding limits at the ends
 awk -F, 'NR == 2 { if ($2 < 0.99) exit 1 } END { }' "$TMP/curves/sub/curves.csv" && ok || bad "curves: F1 at a w/u = 0.01"
 
@@ -103,6 +119,32 @@ printf 'v1,v2,omega\n-1e-310,0,5\n' | "$BIN" contact "$TMP/circle.ini" >"$TMP/ti
     && [ "$(wc -l <"$TMP/tiny.csv")" -eq 2 ] && ok || bad "subnormal v1 refused: $(cat "$TMP/err")"
 printf 'v1,v2,omega\n1e400,0,5\n' | "$BIN" contact "$TMP/circle.ini" >/dev/null 2>"$TMP/err"
 [ $? -eq 2 ] && grep -q "line 2" "$TMP/err" && ok || bad "overflowing v1 accepted"
+
+# every finite row gives finite resultants, with every method (|v| ~ 1e155 overflowed its square)
+for m in exact table pade ellipsoid; do
+    printf 'v1,v2,omega\n1e155,0,0\n-1e300,1e300,1.7e308\n1e-300,0,5e-320\n' |
+        "$BIN" contact "$SRC/examples/rg1.ini" --method "$m" >"$TMP/huge.csv" 2>"$TMP/err"
+    [ $? -eq 0 ] && [ "$(wc -l <"$TMP/huge.csv")" -eq 4 ] && ! grep -qi 'nan\|inf' "$TMP/huge.csv" &&
+        ok || bad "$m: huge or tiny rows: $(cat "$TMP/huge.csv" "$TMP/err")"
+done
+awk -F, 'NR == 2 && ($4 != -6000 || $5 != 0) { exit 1 }' "$TMP/huge.csv" && ok ||
+    bad "v1 = 1e155 slides with F1 = -f1 N: $(sed -n 2p "$TMP/huge.csv")"
+# an elongated spot: b/a = 60 costs what a round one does with the exact method (the table is
+# refused, naming its range); more elongated than 1e3 is refused, naming the limit
+printf 'v1,v2,omega\n1,0.5,3\n' | timeout 20 "$BIN" contact "$SRC/examples/rg1.ini" \
+    --set contact.semi_axis_a=0.001 --set contact.method=exact >"$TMP/long.csv" 2>"$TMP/err" &&
+    [ "$(wc -l <"$TMP/long.csv")" -eq 2 ] && ok || bad "b/a = 60 exact: $(cat "$TMP/err")"
+for s in contact.semi_axis_a=1e-300 contact.semi_axis_b=1e-5; do
+    printf 'v1,v2,omega\n1,0.5,3\n' | timeout 20 "$BIN" contact "$SRC/examples/rg1.ini" \
+        --set "$s" --set contact.method=exact >/dev/null 2>"$TMP/err"
+    rc=$?
+    [ $rc -eq 2 ] && grep -q "expected 0.001 <= b/a <= 1000" "$TMP/err" && ok ||
+        bad "$s: exit $rc: $(cat "$TMP/err")"
+done
+printf 'v1,v2,omega\n1,0.5,3\n' | timeout 20 "$BIN" contact "$SRC/examples/rg1.ini" \
+    --set contact.semi_axis_a=0.001 >/dev/null 2>"$TMP/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "0.05 <= b/a <= 5" "$TMP/err" && ok || bad "b/a = 60 table: exit $rc: $(cat "$TMP/err")"
 
 echo "cli_contact: $pass passed, $fail failed"
 [ $fail -eq 0 ]

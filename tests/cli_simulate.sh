@@ -79,6 +79,7 @@ rc=$?
 check '[ $rc -eq 1 ]' "solver failure: exit status $rc: $(cat "$TMP/err.txt")"
 check 'grep -q "CVODE failed at t = " "$TMP/err.txt" && grep -q "CV_" "$TMP/err.txt"' "solver failure: message: $(cat "$TMP/err.txt")"
 check '[ ! -e "$TMP/fail/timeseries.csv" ]' "solver failure: output written"
+check '[ ! -e "$TMP/fail" ]' "solver failure: the empty directory it made left behind"
 
 # a quote in the output directory: gnuplot gets it quoted, the figures are written
 "$BIN" simulate --set run.t_end=0.05 --out "$TMP/it's" >/dev/null 2>"$TMP/err.txt"
@@ -86,6 +87,31 @@ rc=$?
 check '[ $rc -eq 0 ]' "quote in --out: exit status: $(cat "$TMP/err.txt")"
 check '[ -s "$TMP/it'"'"'s/touchdown.png" ] && [ -s "$TMP/it'"'"'s/accelerations.png" ]' "quote in --out: figures"
 check '[ -z "$(ls "$TMP/it'"'"'s" | grep tmp)" ]' "quote in --out: temporary files left behind"
+
+# a line break in --out: gnuplot cannot take it, so refused before anything is made or written;
+# without plots it is just a name
+NL="$TMP/nl
+dir"
+"$BIN" simulate --set run.t_end=0.05 --out "$NL" >/dev/null 2>"$TMP/err.txt"
+rc=$?
+check '[ $rc -eq 2 ] && grep -q "^shimmy simulate: --out .*nl\\\\ndir.*: the name holds a line break" "$TMP/err.txt"' \
+    "line break in --out: exit $rc, $(cat "$TMP/err.txt")"
+check '[ ! -e "$NL" ] && [ ! -e "$TMP/nl" ]' "line break in --out: something made: $(ls "$TMP")"
+"$BIN" simulate --set run.t_end=0.05 --no-plot --out "$NL" >/dev/null 2>"$TMP/err.txt"
+check '[ -s "$NL/summary.json" ]' "line break in --out with --no-plot: $(cat "$TMP/err.txt")"
+
+# more rows than a run buffers: exit 2, the file and the keys named; the directories it made
+# (all levels) removed again, one that was there kept
+"$BIN" simulate --set run.output_step=1e-7 --out "$TMP/rows/a/b" --no-plot >/dev/null 2>"$TMP/err.txt"
+rc=$?
+check '[ $rc -eq 2 ] && grep -q "RG-1 (examples/rg1.ini): \[run\] t_end = 2 s with output_step = 1e-07 s gives 2e+07 output rows: expected at most 1e+07 (raise run.output_step or lower run.t_end)" "$TMP/err.txt"' \
+    "too many rows: exit $rc, $(cat "$TMP/err.txt")"
+check '[ ! -e "$TMP/rows" ]' "too many rows: empty directories left: $(find "$TMP/rows" 2>/dev/null)"
+mkdir -p "$TMP/there"
+"$BIN" simulate --set gear.lever_l=0.1 --set run.gamma0=1 --out "$TMP/there/new" >/dev/null 2>&1
+check '[ -d "$TMP/there" ] && [ ! -e "$TMP/there/new" ]' "solver failure: made directory left or the one there removed"
+"$BIN" simulate --set gear.lever_l=0.1 --set run.gamma0=1 --out "$TMP/there" >/dev/null 2>&1
+check '[ -d "$TMP/there" ]' "solver failure: the directory that was there removed"
 
 # a landing (RG-1L): the loads, the strut and tyre columns and figures; its bad input
 "$BIN" simulate "$SRC/examples/rg1_landing.ini" --set run.t_end=0.6 --out "$TMP/land" \
@@ -121,6 +147,15 @@ check '[ ! -e "$TMP/land2/summary.json" ]' "landing: output written on bad input
 rc=$? # before the message's $(cat ...) resets $?
 check '[ $rc -eq 2 ] && grep -q "missing section \[landing\]" "$TMP/err.txt"' \
     "load = landing without its sections: $(cat "$TMP/err.txt")"
+
+# --set tyre_vertical.force_table is held to the file's rules (it ran with a 0/0 stiffness)
+for t in "0.05:1e5" "0:0, 0.05:1e5, 0.1:5e4" "0.01:1e4, 0.05:1e5"; do
+    "$BIN" simulate "$SRC/examples/rg1_landing.ini" --set "tyre_vertical.force_table=$t" \
+        --out "$TMP/ft" --no-plot >/dev/null 2>"$TMP/err"
+    rc=$?
+    [ $rc -eq 2 ] && grep -q "tyre_vertical.force_table.*expected" "$TMP/err" && [ ! -e "$TMP/ft" ] &&
+        ok || bad "force_table=$t: exit $rc: $(cat "$TMP/err")"
+done
 
 echo "cli_simulate: $passes passed, $fails failed"
 [ $fails -eq 0 ]

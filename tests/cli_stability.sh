@@ -77,5 +77,11 @@ expect2 "assess option" "unknown option '--out'" assess --out "$tmp/bad"
 grep -q '^classical .*stable over 1..100 m/s' "$tmp/assess" && ok || { bad "assess classical line"; cat "$tmp/assess" >&2; }
 grep -q '^friction touchdown .*max |n_y|' "$tmp/assess" && ok || { bad "assess friction line"; cat "$tmp/assess" >&2; }
 
+# A line break in --out: gnuplot cannot take it, refused before anything is made or written.
+"$bin" stability --speed 1:100:5 --out "$tmp/nl
+dir" > /dev/null 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--out .*: the name holds a line break" "$tmp/err" && [ ! -e "$tmp/nl" ] &&
+    ok || { bad "line break in --out: exit $rc, $(ls "$tmp")"; cat "$tmp/err" >&2; }
+
 echo "cli_stability: $pass passed, $fail failed"
 [ $fail -eq 0 ]

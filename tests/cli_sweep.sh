@@ -104,8 +104,12 @@ check '[ ! -e "$T/kill/sweep.csv" ]' "no sweep.csv from a killed sweep"
 # a line torn by the kill
 printf '0123abcd 17,0,0x1.8p+0,0x1' >>"$T/kill/journal.csv"
 expect2 "--resume" "$CFG" $V2 --jobs 2 --no-plot --out "$T/kill"
+check 'grep -q "1 torn or corrupt journal line(s) ignored; no case was run again" "$T/err" && ! grep -q "were run" "$T/err"' \
+    "refused sweep: no case said to be run again: $(cat "$T/err")"
 "$BIN" sweep "$CFG" $V2 --jobs 2 --no-plot --resume --out "$T/kill" >"$T/out" 2>"$T/err"
 rc=$?
+check 'grep -q "1 torn or corrupt journal line(s) ignored; the $((N2 - k)) case(s) without a good record were run" "$T/err"' \
+    "resume: the cases run again counted: $(cat "$T/err")"
 check '[ $rc -eq 0 ]' "resume after SIGKILL: $(cat "$T/err")"
 check 'cmp -s "$T/ref/sweep.csv" "$T/kill/sweep.csv"' "killed + resumed = uninterrupted"
 check '[ "$(jlines "$T/kill")" -eq $N2 ]' "each case once in the journal ($(jlines "$T/kill"))"
@@ -141,6 +145,24 @@ expect2 "belongs to another sweep" "$CFG" --vary contact.rolling_h=0:12:13 --var
 sed 's/^f1 = 0.6/f1 = 0.61/' "$CFG" >"$T/other.ini"
 expect2 "# base" "$T/other.ini" $V2 --resume --no-plot --out "$T/ref"
 expect2 "belongs to another sweep" "$CFG" $V2 --set run.speed=60 --resume --no-plot --out "$T/ref"
+# ... but an empty one (0 bytes) holds no case: taken as none and written anew, with or without
+# --resume; a complete journal after it is not "empty"
+for r in "" --resume; do
+    mkdir -p "$T/empty$r"
+    : >"$T/empty$r/journal.csv"
+    "$BIN" sweep "$CFG" --vary run.speed=40,60 --set run.t_end=0.05 --no-plot $r --out "$T/empty$r" \
+        >"$T/out" 2>"$T/err"
+    rc=$?
+    check '[ $rc -eq 0 ] && [ "$(jlines "$T/empty$r")" -eq 2 ] && head -1 "$T/empty$r/journal.csv" | grep -q "^# shimmy sweep journal"' \
+        "empty journal ${r:-without --resume}: exit $rc, $(cat "$T/err")"
+done
+check 'grep -q "2 cases (0 from the journal, 2 run)" "$T/out"' "empty journal: $(cat "$T/out")"
+# a line break in --out: refused before the journal (or anything) is written
+"$BIN" sweep "$CFG" --vary run.speed=40,60 --out "$T/nl
+dir" >/dev/null 2>"$T/err"
+rc=$?
+check '[ $rc -eq 2 ] && grep -q -- "--out .*: the name holds a line break" "$T/err" && [ ! -e "$T/nl" ]' \
+    "line break in --out: exit $rc, $(cat "$T/err")"
 
 # a landing sweep over CS 25.473's weights and two friction coefficients: the loads files
 "$BIN" sweep "$SRC/examples/rg1_landing.ini" --vary landing.weight=landing,takeoff \

@@ -258,6 +258,9 @@ static void test_overrides(void)
         {"contakt.f1=0.5", "unknown section"},
         {"contact.fx=0.5", "unknown key 'fx'"},
         {"contact.rolling_h=20", "|h| a <= 1"},
+        {"contact.semi_axis_a=1e-5", "expected 0.001 <= b/a <= 1000"},
+        {"contact.semi_axis_b=1e-300", "expected 0.001 <= b/a <= 1000"},
+        {"contact.semi_axis_a=0.0012", "the table holds 1e-4 f N for 0.05 <= b/a <= 5"},
         {"contact.pressure_exponent=2", "power"},
         {"run.speed=fast", "expected a number"},
     };
@@ -374,6 +377,95 @@ static void test_long_tables(void)
     char where[32];
     snprintf(where, sizeof where, "case.ini:%d:", at);
     expect_error(text, "overlong line", where, "longer than 198 characters", NULL);
+}
+
+/* A line holds 198 characters before its end, LF or CRLF alike, and after a byte order mark:
+ * one of 198 is read, one of 199 refused with its line and the limit. */
+static void test_line_limit(void)
+{
+    static char text[16384], file[20000];
+    for (int kind = 0; kind < 3; kind++) /* LF, CRLF, a byte order mark and LF */
+        for (int len = 198; len <= 199; len++) {
+            char line[256];
+            int n = snprintf(line, sizeof line, kind == 2 ? "; " : "semi_axis_a = 0.08 ;");
+            memset(line + n, 'x', (size_t)(len - n));
+            line[len] = '\0';
+            int at = 1;
+            if (kind == 2)
+                snprintf(file, sizeof file, "\xEF\xBB\xBF%s\n%s", line, shimmy_config_rg1_text());
+            else
+                at = edit_rg1("semi_axis_a", line, text, sizeof text);
+            for (size_t i = 0, j = 0; kind < 2 && (i == 0 || text[i - 1]); i++) {
+                if (kind == 1 && text[i] == '\n')
+                    file[j++] = '\r';
+                file[j++] = text[i];
+            }
+            const char *what = kind == 0 ? "LF" : kind == 1 ? "CRLF" : "byte order mark";
+            shimmy_config cfg;
+            shimmy_error err = {0};
+            int rc = shimmy_config_load_string(file, "case.ini", ALL, &cfg, &err);
+            char where[64];
+            snprintf(where, sizeof where, "case.ini:%d: line longer than 198 characters", at);
+            if (len == 198)
+                CHECK(rc == SHIMMY_OK && cfg.contact.spot.a == 0.08, "%s, 198 characters: %s",
+                      what, err.message);
+            else
+                CHECK(rc == SHIMMY_ECONFIG && strstr(err.message, where) &&
+                          strstr(err.message, "expected at most 198"),
+                      "%s, 199 characters: '%s' in '%s'", what, where, err.message);
+        }
+}
+
+/* A table's entries are pairs: an empty one (two commas in a row, a comma first or last, on one
+ * line or at the end of a table over lines, in a file or an override) is refused with the key
+ * and the entry; a comma that ends a line an indented line goes on from is none. */
+static void test_table_entries(void)
+{
+    char text[8192];
+    const struct {
+        const char *line;
+        int last; /* the line named: the table's first (0) or second (1) */
+        const char *part;
+    } bad[] = {
+        {"semi_axis_a_table = 1000:0.05,,2000:0.06", 0, "entry 2 is empty (two commas in a row)"},
+        {"semi_axis_a_table = 1000:0.05, ,2000:0.06", 0, "entry 2 is empty (two commas"},
+        {"semi_axis_a_table = 1000:0.05, 2000:0.06,", 0, "entry 3 is empty (a comma after the last"},
+        {"semi_axis_a_table = ,1000:0.05", 0, "entry 1 is empty (a comma before the first pair)"},
+        {"semi_axis_a_table = 1000:0.05,\n    2000:0.06,", 1, "entry 3 is empty (a comma after"},
+        {"semi_axis_a_table = 1000:0.05,\n    , 2000:0.06", 1, "entry 2 is empty (two commas"},
+        {"semi_axis_a_table = 1000:0.05, 2000", 0, "entry 2 '2000' is no pair x:y"},
+        {"semi_axis_a_table = 1000:0.05, 500:0.06", 0, "entry 2: x = 500 is not above"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        const int at = edit_rg1("semi_axis_a", bad[i].line, text, sizeof text);
+        char where[64];
+        snprintf(where, sizeof where, "case.ini:%d: [contact] semi_axis_a_table", at + bad[i].last);
+        expect_error(text, bad[i].line, where, bad[i].part, "expected a table of at most 64");
+    }
+    const char *good[] = {"semi_axis_a_table = 1000:0.05,\n    2000:0.06",
+                          "semi_axis_a_table = 1000:0.05\n    2000:0.06",
+                          "semi_axis_a_table = 1000:0.05 , 2000:0.06"};
+    for (size_t i = 0; i < sizeof good / sizeof *good; i++) {
+        edit_rg1("semi_axis_a", good[i], text, sizeof text);
+        shimmy_config cfg;
+        shimmy_error err = {0};
+        CHECK(shimmy_config_load_string(text, "case.ini", ALL, &cfg, &err) == SHIMMY_OK &&
+                  cfg.contact.a_of_N.n == 2 && cfg.contact.a_of_N.y[1] == 0.06,
+              "'%s': %s", good[i], err.message);
+    }
+    /* overrides, and a table of [strut] (the same parser) */
+    shimmy_config cfg;
+    shimmy_error err = {0};
+    CHECK(shimmy_config_rg1(&cfg, &err) == SHIMMY_OK, "RG-1: %s", err.message);
+    const char *sets[] = {"contact.load_table=0:1000,,1:2000", "contact.load_table=0:1000,1:2000,",
+                          "strut.orifice_table=0:1e-4,"};
+    const char *parts[] = {"entry 2 is empty", "entry 3 is empty", "entry 2 is empty"};
+    for (int i = 0; i < 3; i++) {
+        shimmy_config trial = cfg;
+        CHECK(shimmy_config_set(&trial, sets[i], &err) == SHIMMY_ECONFIG &&
+                  strstr(err.message, sets[i]) && strstr(err.message, parts[i]),
+              "override '%s': %s", sets[i], err.message);
+    }
 }
 
 /* load = table: normal_load optional (the table's largest is the nominal load), refused never
@@ -539,6 +631,8 @@ int main(void)
     test_load_table_nominal();
     test_registry();
     test_long_tables();
+    test_line_limit();
+    test_table_entries();
     test_rg1_values();
     test_value_errors();
     test_missing_keys();

@@ -98,10 +98,119 @@ static void test_spot_check(void)
     s = base_spot(), s.pressure = (shimmy_pressure)9, expect_reject(&s, "pressure", "pressure code");
     s = base_spot(), s.N = 0.0;
     CHECK(shimmy_spot_check(&s, NULL) == SHIMMY_OK, "N = 0 is allowed");
+    /* b/a beyond 1e3 either way is a line contact; the bound itself is a spot */
+    s = base_spot(), s.a = s.b * 1000.001, expect_reject(&s, "b/a", "b/a too small");
+    s = base_spot(), s.a = 1e-300, s.h = 0.0, expect_reject(&s, "b/a", "b/a far too large");
+    s = base_spot(), s.a = s.b / 1000.0, s.h = 0.0;
+    CHECK(shimmy_spot_check(&s, NULL) == SHIMMY_OK, "b/a = 1e3 is allowed");
+    /* resultants that would overflow */
+    s = base_spot(), s.N = 1e308, expect_reject(&s, "overflows", "f N overflows");
     /* kinematics */
     s = base_spot();
     shimmy_contact_load L;
     CHECK(shimmy_contact_exact(&s, nan, 0.0, 1.0, &L, &err) == SHIMMY_EINVAL, "NaN kinematics");
+}
+
+/* Kinematics of any finite size give finite resultants: the laws see (v1, v2, a omega) scaled
+ * by a power of two (so their direction and the results are unchanged), the regularisation the
+ * actual speed. */
+static void test_extreme_kinematics(void)
+{
+    const shimmy_friction_method methods[] = {SHIMMY_FRICTION_EXACT, SHIMMY_FRICTION_TABLE,
+                                              SHIMMY_FRICTION_PADE, SHIMMY_FRICTION_ELLIPSOID};
+    const double dirs[][3] = {{1, 0, 0}, {0.3, -0.8, 2.0}, {-1, 1, 0.5}, {0, 0, 1}, {2, 1, -7}};
+    const double sizes[] = {0x1p600, 1e155, 1e300, 1.7e308, 0x1p-600, 1e-300};
+    for (int im = 0; im < 4; im++) {
+        shimmy_spot s = base_spot();
+        s.delta = 1e-3;
+        shimmy_friction *fr = NULL;
+        CHECK(shimmy_friction_make(methods[im], &s, 0.5, 1.0, &fr, NULL) == SHIMMY_OK, "make");
+        if (!fr)
+            continue;
+        for (int d = 0; d < 5; d++) {
+            shimmy_contact_load ref, L;
+            shimmy_spot s0 = s;
+            s0.delta = 0.0;
+            shimmy_friction_eval(fr, &s0, dirs[d][0], dirs[d][1], dirs[d][2] / s.a, &ref);
+            for (int k = 0; k < 6; k++) {
+                const double z = sizes[k] / 128.0; /* 7 z / a stays finite */
+                shimmy_friction_eval(fr, &s, dirs[d][0] * z, dirs[d][1] * z,
+                                     dirs[d][2] * z / s.a, &L);
+                const double q = z * sqrt(dirs[d][0] * dirs[d][0] + dirs[d][1] * dirs[d][1] +
+                                          dirs[d][2] * dirs[d][2]);
+                /* q / sqrt(q^2 + delta^2) without overflow */
+                const double reg = q > 1.0 ? 1.0 / hypot(1.0, s.delta / q) : q / hypot(q, s.delta);
+                const double tol = 1e-12 * s.f1 * s.N;
+                CHECK(isfinite(L.F1) && isfinite(L.F2) && isfinite(L.Mz),
+                      "%s: (%g, %g, %g) x %g: finite", shimmy_friction_method_name(methods[im]),
+                      dirs[d][0], dirs[d][1], dirs[d][2], z);
+                CHECK(fabs(L.F1 - reg * ref.F1) <= tol && fabs(L.F2 - reg * ref.F2) <= tol &&
+                          fabs(L.Mz - reg * ref.Mz) <= tol * s.a,
+                      "%s: direction %d size %g: (%g, %g, %g) against (%g, %g, %g) x %g",
+                      shimmy_friction_method_name(methods[im]), d, z, L.F1, L.F2, L.Mz, ref.F1,
+                      ref.F2, ref.Mz, reg);
+            }
+        }
+        shimmy_friction_delete(fr);
+    }
+    /* the exact entry point too, and omega whose a omega alone would overflow */
+    shimmy_spot s = base_spot();
+    shimmy_contact_load L;
+    CHECK(shimmy_contact_exact(&s, 1e155, 0.0, 0.0, &L, NULL) == SHIMMY_OK &&
+              fabs(L.F1 + s.f1 * s.N) <= 1e-9 * s.N && L.F2 == 0.0,
+          "exact: v1 = 1e155 slides with F1 = -f1 N (got %g)", L.F1);
+    s.a = 4.0, s.b = 3.0, s.h = 0.0;
+    CHECK(shimmy_contact_exact(&s, 0.0, 0.0, 1e308, &L, NULL) == SHIMMY_OK && isfinite(L.Mz) &&
+              L.Mz < 0.0 && L.F1 == 0.0,
+          "exact: omega = 1e308 with a = 4 m: pure spin, finite Mz < 0 (got %g)", L.Mz);
+}
+
+/* Every law dissipates (F.v + Mz omega <= 0) on the spots it takes, rolling shift and
+ * anisotropy included; the Pade law, which does not beyond them (b/a = 0.25: +0.02 f N |v|),
+ * refuses b/a outside [0.4, 10], the table outside [0.05, 5], naming the range. */
+static double urand(void);
+
+static void test_law_domains(void)
+{
+    const double aspects[] = {0.001, 0.05, 0.4, 1.0, 5.0, 10.0, 1000.0};
+    /* exact, table, pade, ellipsoid */
+    const double los[4] = {1e-3, 0.05, 0.4, 1e-3}, his[4] = {1e3, 5.0, 10.0, 1e3};
+    for (int m = 0; m < 4; m++) {
+        const double lo = los[m], hi = his[m];
+        for (int ia = 0; ia < 7; ia++) {
+            const double A = aspects[ia];
+            const int takes = A >= lo && A <= hi;
+            double worst = 0.0;
+            for (int ih = -1; ih <= 1; ih++) {
+                shimmy_spot s = base_spot();
+                s.b = s.a * A, s.h = ih / s.a, s.f2 = 0.3, s.pressure = SHIMMY_PRESSURE_POWER;
+                s.exponent = 2.0;
+                shimmy_friction *fr = NULL;
+                shimmy_error err = {0};
+                const int rc = shimmy_friction_make((shimmy_friction_method)m, &s, A, A, &fr, &err);
+                if (!takes) {
+                    CHECK(rc == SHIMMY_EINVAL && !fr && strstr(err.message, "b/a <=") &&
+                              (A < 1e-3 || A > 1e3 || strstr(err.message, "only")),
+                          "%s: b/a = %g taken (%s)", shimmy_friction_method_name(m), A, err.message);
+                    continue;
+                }
+                CHECK(rc == SHIMMY_OK, "%s: b/a = %g: %s", shimmy_friction_method_name(m), A,
+                      err.message);
+                for (int k = 0; k < 3000 && fr; k++) {
+                    const double v1 = urand() - 0.5, v2 = urand() - 0.5;
+                    const double w = (urand() - 0.5) / s.a * pow(10.0, 3.0 * (urand() - 0.5));
+                    shimmy_contact_load L;
+                    shimmy_friction_eval(fr, &s, v1, v2, w, &L);
+                    const double scale = s.f1 * s.N * (hypot(v1, v2) + fmax(s.a, s.b) * fabs(w));
+                    worst = fmax(worst, (L.F1 * v1 + L.F2 * v2 + L.Mz * w) / scale);
+                }
+                shimmy_friction_delete(fr);
+            }
+            if (takes)
+                CHECK(worst <= 1e-12, "%s: b/a = %g: friction power %.3g f N |v| > 0",
+                      shimmy_friction_method_name(m), A, worst);
+        }
+    }
 }
 
 static void test_prepared(void)
@@ -400,6 +509,8 @@ int main(void)
 {
     test_names();
     test_spot_check();
+    test_extreme_kinematics();
+    test_law_domains();
     test_prepared();
     test_dispatch();
     test_array();

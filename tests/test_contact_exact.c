@@ -346,12 +346,86 @@ static void test_edge(void)
     }
 }
 
+/* Elongated spots (panels graded toward u's turn) against the independent quadrature, which
+ * needs many directions for them: its trapezoid converges like exp(-nt min(b/a, a/b)). */
+static void test_elongated(void)
+{
+    const double aspects[] = {1e-2, 0.05, 0.2, 5.0, 20.0, 100.0};
+    for (int ia = 0; ia < 6; ia++) {
+        const double A = aspects[ia];
+        compare_quad(A, 0.5, 0.0, 0.0, 2.0, 16384, 40, 1e-10 * fmax(1.0, A));
+        compare_quad(A, 0.0, 0.6, 0.4, -1.0, 16384, 40, 1e-10 * fmax(1.0, A));
+        compare_quad(A, 2.3, 0.3, 2.0, 1.0, 16384, 40, 1e-10 * fmax(1.0, A));
+        compare_quad(A, 0.5, 2.0, 1.0, 1.0, 16384, 120, 1e-10 * fmax(1.0, A));
+        compare_quad(A, 1.0, 8.0, -0.3, -2.0, 16384, 60, 1e-10 * fmax(1.0, A));
+    }
+}
+
+/* The cost of one evaluation is bounded for every spot the limits allow: b/a from 1e-3 to 1e3
+ * (uniform panels would need ~ 1/min(b/a, a/b) of them), any p, the centre anywhere, on the
+ * edge included; the results are finite; and the two panel schemes meet at ASPECT_GRADED. */
+static void test_cost(void)
+{
+    const double aspects[] = {1e-3, 0.01, 0.2, 0.2499999, 0.25, 1.0, 4.0000001, 100.0, 1e3};
+    const double ps[] = {0.0, 0.5, 50.0};
+    const double qs[] = {0.0, 0.3, 1.0 - 1e-12, 1.0, 1.0 + 1e-12, 1.5, 1e3, 1e14};
+    int worst = 0, finite = 1;
+    for (int ia = 0; ia < 9; ia++)
+        for (int ip = 0; ip < 3; ip++) {
+            contact_shape sh;
+            contact_shape_init(&sh, aspects[ia], ps[ip]);
+            for (int iq = 0; iq < 8; iq++)
+                for (int k = 0; k < 90; k++) {
+                    const double ang = PI * k / 45.0 + 1e-7, m0 = qs[iq];
+                    double m[8];
+                    const int n = contact_moments_exact(&sh, m0 * sin(ang) * aspects[ia],
+                                                        -m0 * cos(ang), 1.0, m);
+                    worst = n > worst ? n : worst;
+                    for (int j = 0; j < 8; j++)
+                        finite &= isfinite(m[j]);
+                }
+        }
+    CHECK(worst <= CONTACT_EXACT_MAX_NODES, "exact: %d lines in one evaluation, bound %d", worst,
+          CONTACT_EXACT_MAX_NODES);
+    CHECK(finite, "exact: every moment finite");
+    printf("most lines in one exact evaluation: %d\n", worst);
+    /* just below and above the switch the moments agree to the schemes' accuracy, for flat
+     * and peaked pressure (p = 42: the peak of H^85 asks for short panels in both), and the
+     * graded panels, not symmetric about the axes, keep the mirror symmetries to rounding */
+    const double pk[3] = {0.0, 0.5, 42.0};
+    for (int ip = 0; ip < 3; ip++) {
+        contact_shape lo, hi;
+        contact_shape_init(&lo, 0.25 * (1.0 + 1e-13), pk[ip]);
+        contact_shape_init(&hi, 0.25 * (1.0 - 1e-13), pk[ip]);
+        double e = 0.0, mirror = 0.0;
+        for (int k = 0; k < 40; k++) {
+            const double ang = 0.3 + 0.157 * k, q = 0.2 + 0.05 * k, w = k % 2 ? 1.0 : -0.7;
+            const double v1 = q * sin(ang) * 0.25 * w, v2 = -q * cos(ang) * w;
+            double ml[8], mh[8], mm[8];
+            contact_moments_exact(&lo, v1, v2, w, ml);
+            contact_moments_exact(&hi, v1, v2, w, mh);
+            contact_moments_exact(&hi, v1, -v2, -w, mm); /* mirror about xi1: odd in v2, w */
+            for (int j = 0; j < 8; j++) {
+                static const int odd[8] = {0, 1, 1, 1, 0, 1, 1, 1};
+                e = fmax(e, fabs(ml[j] - mh[j]));
+                mirror = fmax(mirror, fabs(mm[j] - (odd[j] ? -mh[j] : mh[j])));
+            }
+        }
+        CHECK(e <= 1e-12, "exact: p %g: uniform and graded panels differ by %.3g at b/a = 1/4",
+              pk[ip], e);
+        CHECK(mirror <= 1e-13, "exact: p %g: graded panels break the mirror symmetry by %.3g",
+              pk[ip], mirror);
+    }
+}
+
 int main(void)
 {
     test_contensou();
     test_quadrature();
     test_sliding();
     test_edge();
+    test_elongated();
+    test_cost();
     printf("worst error vs closed forms: %.3g of f N\n", worst_closed);
     printf("worst moment error vs independent quadrature: %.3g\n", worst_quad);
     return check_report("test_contact_exact");

@@ -60,6 +60,61 @@ static void test_read(void)
     free(longline);
 }
 
+/* n bytes of text (NULs allowed) read as in.csv. */
+static int read_bytes(const char *text, size_t n, shimmy_kinematics *k, shimmy_error *err)
+{
+    FILE *f = fmemopen((void *)text, n, "r");
+    int rc = shimmy_kinematics_read(f, "in.csv", k, err);
+    fclose(f);
+    return rc;
+}
+
+/* A NUL byte is named with its line and column, not as a long line; a UTF-8 byte order mark is
+ * taken at the start of the file only; a line holds 4095 characters, LF or CRLF alike. */
+static void test_read_bytes(void)
+{
+    shimmy_kinematics k;
+    shimmy_error err = {0};
+    static const char nul_row[] = "v1,v2,omega\n1,2,3\n1,\0002,3\n";
+    CHECK(read_bytes(nul_row, sizeof nul_row - 1, &k, &err) == SHIMMY_EINVAL &&
+              strstr(err.message, "in.csv line 3, column 3: a NUL byte") &&
+              !strstr(err.message, "longer"),
+          "NUL in a row: %s", err.message);
+    static const char nul_head[] = "v1,v2\000,omega\n1,2,3\n";
+    CHECK(read_bytes(nul_head, sizeof nul_head - 1, &k, &err) == SHIMMY_EINVAL &&
+              strstr(err.message, "in.csv line 1, column 6: a NUL byte"),
+          "NUL in the header: %s", err.message);
+    CHECK(read_text("\xEF\xBB\xBFv1,v2,omega\r\n1,2,3\r\n", &k, &err) == SHIMMY_OK && k.n == 1 &&
+              k.v[2] == 3,
+          "byte order mark at the start: %s", err.message);
+    shimmy_kinematics_free(&k);
+    CHECK(read_text("v1,v2,omega\n\xEF\xBB\xBF" "1,2,3\n", &k, &err) == SHIMMY_EINVAL &&
+              strstr(err.message, "line 2"),
+          "byte order mark after the start refused: %s", err.message);
+    /* rows padded with blanks to exactly 4095 characters, then one more, with either end */
+    enum { LIMIT = 4095 };
+    char *text = malloc(LIMIT + 64);
+    for (int crlf = 0; crlf < 2; crlf++)
+        for (int extra = 0; extra < 2; extra++) {
+            const char *end = crlf ? "\r\n" : "\n";
+            int n = snprintf(text, LIMIT + 64, "v1,v2,omega%s1,2,3", end);
+            const int start = n - 5; /* the row's first character */
+            memset(text + n, ' ', (size_t)(LIMIT + extra - 5));
+            n += LIMIT + extra - 5;
+            snprintf(text + n, (size_t)(LIMIT + 64 - n), "%s4,5,6%s", end, end);
+            CHECK(n - start == LIMIT + extra, "row of %d characters", n - start);
+            int rc = read_text(text, &k, &err);
+            if (extra)
+                CHECK(rc == SHIMMY_EINVAL && strstr(err.message, "in.csv line 2: longer than 4095"),
+                      "%s row of 4096 characters refused: %s", crlf ? "CRLF" : "LF", err.message);
+            else
+                CHECK(rc == SHIMMY_OK && k.n == 2 && k.v[5] == 6,
+                      "%s row of 4095 characters read: %s", crlf ? "CRLF" : "LF", err.message);
+            shimmy_kinematics_free(&k);
+        }
+    free(text);
+}
+
 static void test_write(void)
 {
     shimmy_spot spot = {0.08, 0.06, SHIMMY_PRESSURE_HERTZ, 0.5, 0.6, 0.5, 5, 10000, 1e-4};
@@ -95,6 +150,7 @@ static void test_write(void)
 int main(void)
 {
     test_read();
+    test_read_bytes();
     test_write();
     return check_report("test_contact_io");
 }

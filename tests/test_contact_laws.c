@@ -75,6 +75,13 @@ static void check_pade_limits(double aspect, double p, const char *name)
         const int lin[4] = {0, 1, 6, 7};
         for (int k = 0; k < 4; k++)
             CHECK_NEAR(mp[lin[k]] / eps, me[lin[k]] / eps, 1e-5, name);
+        /* a slip whose square underflows (2.4e-162 against the spin: the law's ratio u^3/Q
+         * was 0/0) still gives the pure-spin limit plus its slope */
+        contact_pade_moments(&sh, 2.4e-162 * c, 2.4e-162 * s, 1.0, mp);
+        contact_pade_moments(&sh, 0.0, 0.0, 1.0, me);
+        for (int k = 0; k < CONTACT_NMOMENTS; k++)
+            CHECK(isfinite(mp[k]) && fabs(mp[k] - me[k]) <= 1e-15, "%s: m%d = %g at a slip of "
+                  "2.4e-162 against %g at pure spin", name, k, mp[k], me[k]);
         /* m4 is second order there: compare m4/eps^2 */
         const double e4 = 1e-4, e2 = 1e-3;
         contact_pade_moments(&sh, e4 * c, e4 * s, 1.0, mp);

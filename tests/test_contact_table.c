@@ -4,6 +4,7 @@
  * homogeneity of the interpolant, interpolation in aspect, and bad arguments. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "check.h"
 #include "random.h"
@@ -165,9 +166,10 @@ int main(void)
     contact_table_delete(tb);
     tb = NULL;
 
-    /* an elongated spot (the grid grows with elongation) and peaked pressure (grows with p) */
-    const double extra[2][2] = {{0.25, 0.0}, {1.0, 20.0}};
-    for (int c = 0; c < 2; c++) {
+    /* elongated spots (the grid grows with elongation), to the limits the table takes, and
+     * peaked pressure (grows with p) */
+    const double extra[4][2] = {{0.25, 0.0}, {1.0, 20.0}, {5.0, 0.5}, {0.05, 0.5}};
+    for (int c = 0; c < 4; c++) {
         CHECK(contact_table_make(extra[c][0], extra[c][0], extra[c][1], &tb, &err) == SHIMMY_OK,
               "make: %s", err.message);
         if (tb) {
@@ -191,6 +193,12 @@ int main(void)
           "p < 0 accepted");
     CHECK(contact_table_make(1.0, 1.0, NAN, &tb, &err) == SHIMMY_EINVAL && tb == NULL,
           "p = NaN accepted");
+    /* beyond its limits the capped grids are not accurate: refused, the limits named */
+    CHECK(contact_table_make(0.5, 5.01, 0.5, &tb, &err) == SHIMMY_EINVAL && tb == NULL &&
+              strstr(err.message, "0.05 <= b/a <= 5"),
+          "b/a up to 5.01 accepted (%s)", err.message);
+    CHECK(contact_table_make(0.0499, 1.0, 0.5, &tb, &err) == SHIMMY_EINVAL && tb == NULL,
+          "b/a down to 0.0499 accepted");
     contact_table_delete(NULL);
     return check_report("test_contact_table");
 }

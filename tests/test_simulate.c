@@ -365,6 +365,15 @@ static void test_failures(void)
     cfg = base();
     cfg.run.output_step = 0;
     CHECK(shimmy_simulate(&cfg, NULL, &s, &err) == SHIMMY_EINVAL, "output_step 0 rejected");
+    /* more rows than a run buffers: the file and the keys that set their number named */
+    cfg = base();
+    cfg.run.output_step = 1e-7;
+    CHECK(shimmy_simulate(&cfg, NULL, &s, &err) == SHIMMY_EINVAL &&
+              strstr(err.message, "RG-1 (examples/rg1.ini): [run] t_end = ") &&
+              strstr(err.message, "output_step = 1e-07 s") &&
+              strstr(err.message, "expected at most 1e+07 (raise run.output_step or lower "
+                                  "run.t_end)"),
+          "too many rows: %s", err.message);
     cfg = base();
     shimmy_friction *fr = NULL;
     cfg.contact.method = SHIMMY_FRICTION_PADE;

@@ -389,6 +389,48 @@ static void test_runs(void)
     shimmy_sweep_free(s);
 }
 
+/* An empty journal (0 bytes, or the first bytes of its header only) holds no case: with or
+ * without resume it is taken as none and written anew, never "another sweep"; a directory name
+ * with a line break is refused before any journal when plots are asked for. */
+static void test_empty_journals(void)
+{
+    shimmy_sweep *s = make_sweep("base E", "contact.f1=0.3:0.6:3", NULL);
+    CHECK(s != NULL, "sweep");
+    if (!s)
+        return;
+    fake_opts fo = {0, 0};
+    shimmy_error err = {0};
+    shimmy_sweep_report rep;
+    for (int resume = 0; resume < 2; resume++)
+        for (int bytes = 0; bytes <= 10; bytes += 10) {
+            char d[300], jp[320], name[16];
+            snprintf(name, sizeof name, "empty_%d_%d", resume, bytes);
+            dir_path(d, sizeof d, name);
+            shimmy_mkdir_p(d, NULL);
+            snprintf(jp, sizeof jp, "%s/journal.csv", d);
+            FILE *f = fopen(jp, "w");
+            fwrite("# shimmy sweep journal 1\n", 1, (size_t)bytes, f); /* a prefix of it */
+            fclose(f);
+            int rc = run(s, d, 1, resume, &fo, NULL, NULL, &rep, &err);
+            CHECK(rc == SHIMMY_OK && rep.journalled_before == 0 && rep.run == 3,
+                  "journal of %d bytes, resume %d: %d %s (run %zu)", bytes, resume, rc,
+                  err.message, rep.run);
+            CHECK(journal_lines(d) == 3, "journal of %d bytes, resume %d: written anew (%zu)",
+                  bytes, resume, journal_lines(d));
+            char *t = slurp(jp, NULL);
+            CHECK(t && !strncmp(t, "# shimmy sweep journal 1\n# base ", 32), "header: %.40s",
+                  t ? t : "(none)");
+            free(t);
+        }
+    char d[300];
+    dir_path(d, sizeof d, "line\nbreak");
+    shimmy_sweep_options opt = {.jobs = 1, .plots = 1, .run_case = fake_case, .run_case_user = &fo};
+    CHECK(shimmy_sweep_run(s, d, &opt, &rep, &err) == SHIMMY_EINVAL &&
+              strstr(err.message, "holds a line break") && access(d, F_OK) != 0,
+          "line break with plots: refused before anything is made: %s", err.message);
+    shimmy_sweep_free(s);
+}
+
 /* Pairs of values that are valid alone but not together become failing cases. */
 static void test_failing_combination(void)
 {
@@ -463,6 +505,7 @@ int main(void)
     shimmy_mkdir_p(root, NULL);
     test_specs();
     test_runs();
+    test_empty_journals();
     test_failing_combination();
     test_real();
     char cmd[300];

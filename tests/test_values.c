@@ -72,6 +72,24 @@ static void test_ranges(void)
               !strcmp(text(&v, 1), "0.30000000000000004"),
           "end 0.30000000000000004 kept: '%s'", text(&v, 1));
     shimmy_values_free(&v);
+    /* ranges reaching the largest double: every value finite, monotone, ends as given (the
+     * step (stop - start) i overflowed: values "inf"); and the smallest (subnormal inner
+     * values read back) */
+    const char *huge[] = {"1:1e308:24", "-1e308:5:5", "1.7976931348623157e308:80:5",
+                          "-1.7976931348623157e308:1.7976931348623157e308:7",
+                          "1.7976931348623157e308:1.7976931348623157e308:3",
+                          "2.2250738585072014e-308:0:3", "4e-320:-4e-320:9"};
+    for (int k = 0; k < 7; k++) {
+        CHECK(shimmy_values_parse(huge[k], &v, &err) == SHIMMY_OK, "%s: %s", huge[k], err.message);
+        int fine = 1;
+        for (int i = 0; i < v.count; i++) {
+            const double x = shimmy_values_number(&v, i);
+            fine &= isfinite(x) && (i == 0 || (v.stop >= v.start ? x >= shimmy_values_number(&v, i - 1)
+                                                                 : x <= shimmy_values_number(&v, i - 1)));
+        }
+        CHECK(fine, "%s: a value not finite or out of order ('%s')", huge[k], text(&v, 1));
+        shimmy_values_free(&v);
+    }
     /* a long range costs no memory per value: 10^7 values */
     CHECK(shimmy_values_parse("0:1:10000000", &v, &err) == SHIMMY_OK && v.count == 10000000 &&
               !v.list && shimmy_values_number(&v, 9999999) == 1,
