@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Install the Debian packages shimmy needs, only those that are missing.
+# Install the Debian packages shimmy needs, only those that are missing; more packages given as
+# arguments are installed the same way (scripts/fuzz.sh: clang's libFuzzer).
 set -euo pipefail
-packages=(build-essential cmake pkg-config libsundials-dev liblapacke-dev libopenblas-dev
+packages=("$@" build-essential cmake pkg-config libsundials-dev liblapacke-dev libopenblas-dev
           libinih-dev libcjson-dev libminizip-dev libxml2-dev unzip gnuplot-nox libopenmpi-dev openmpi-bin
           python3-numpy python3-scipy python3-dev python3-venv python3-cffi python3-pytest
           python3-setuptools python3-wheel python3-matplotlib auto-07p gfortran)

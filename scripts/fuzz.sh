@@ -26,18 +26,7 @@ fuzz_link_ok() {
   return $ok
 }
 if ! command -v clang >/dev/null 2>&1 || ! fuzz_link_ok; then
-  packages=(clang libclang-rt-14-dev libomp-dev)
-  missing=()
-  for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  if [ ${#missing[@]} -gt 0 ]; then
-    echo "shimmy fuzz: installing Debian packages: ${missing[*]}" >&2
-    sudo=""
-    [ "$(id -u)" -eq 0 ] || sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
-  fi
+  bash scripts/deps.sh clang libclang-rt-14-dev libomp-dev
   fuzz_link_ok || { echo "shimmy fuzz: clang -fsanitize=fuzzer cannot link a program" >&2; exit 1; }
 fi
 

@@ -129,25 +129,34 @@ static void node_outside(exact_ctx *x, double yv, double wt)
     }
 }
 
+/* One Gauss-Legendre panel [lo, hi]: inside nodes, mirrored to [-hi, -lo] too if asked;
+ * outside nodes do both sides themselves. */
+static void panel(exact_ctx *x, double lo, double hi, int inside, int mirrored)
+{
+    const double c = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
+    for (int k = 0; k < 5; k++) {
+        const double dx = r * gl_x[k], w = r * gl_w[k];
+        if (inside) {
+            node_inside(x, c + dx, w);
+            node_inside(x, c - dx, w);
+            if (mirrored) {
+                node_inside(x, -(c + dx), w);
+                node_inside(x, -(c - dx), w);
+            }
+        } else {
+            node_outside(x, c + dx, w);
+            node_outside(x, c - dx, w);
+        }
+    }
+}
+
 /* Panels on [0, pi/2] graded from 0: first of length d, ratio 3, none longer than lmax.
  * `inside` nodes are mirrored (x and -x); outside nodes do both sides themselves. */
 static void integrate(exact_ctx *x, double d, double lmax, int inside)
 {
     double lo = 0.0, hi = fmin(d, lmax);
     for (;;) {
-        const double c = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
-        for (int k = 0; k < 5; k++) {
-            const double dx = r * gl_x[k], w = r * gl_w[k];
-            if (inside) {
-                node_inside(x, c + dx, w);
-                node_inside(x, c - dx, w);
-                node_inside(x, -(c + dx), w);
-                node_inside(x, -(c - dx), w);
-            } else {
-                node_outside(x, c + dx, w);
-                node_outside(x, c - dx, w);
-            }
-        }
+        panel(x, lo, hi, inside, 1);
         if (hi >= HALF_PI)
             break;
         lo = hi;
@@ -204,17 +213,7 @@ static void integrate_graded(exact_ctx *x, double lo, double hi, const feature *
         double b = a + panel_length(a, f, nf, GRADED_PANEL_MAX);
         if (b > hi || hi - b < 1e-3 * GRADED_PANEL_MAX)
             b = hi;
-        const double c = 0.5 * (a + b), r = 0.5 * (b - a);
-        for (int k = 0; k < 5; k++) {
-            const double dx = r * gl_x[k], w = r * gl_w[k];
-            if (inside) {
-                node_inside(x, c + dx, w);
-                node_inside(x, c - dx, w);
-            } else {
-                node_outside(x, c + dx, w);
-                node_outside(x, c - dx, w);
-            }
-        }
+        panel(x, a, b, inside, 0);
         a = b;
     }
 }
