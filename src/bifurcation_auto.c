@@ -152,17 +152,6 @@ static pid_t start_program(const char *program, const char *dir)
     return pid;
 }
 
-/* Reap pid, which has ended (waited for with WNOWAIT): it leaves the registry first, so that
- * shimmy_cleanup never kills its pid once another process may have it. 0, or -1. */
-static int reap(pid_t pid, int *status)
-{
-    io_untrack_child(pid);
-    while (waitpid(pid, status, 0) < 0)
-        if (errno != EINTR)
-            return -1;
-    return 0;
-}
-
 /* Wait for pid up to timeout s; kill it then. *status gets its wait status. */
 static int wait_program(pid_t pid, double timeout, int *status)
 {
@@ -173,7 +162,7 @@ static int wait_program(pid_t pid, double timeout, int *status)
         si.si_pid = 0;
         int w = waitid(P_PID, (id_t)pid, &si, WEXITED | WNOHANG | WNOWAIT);
         if (w == 0 && si.si_pid == pid)
-            return reap(pid, status);
+            return io_reap_child(pid, status) ? -1 : 0;
         if (w < 0 && errno != EINTR) {
             io_untrack_child(pid);
             return -1;
@@ -184,7 +173,7 @@ static int wait_program(pid_t pid, double timeout, int *status)
             kill(pid, SIGKILL);
             while (waitid(P_PID, (id_t)pid, &si, WEXITED | WNOWAIT) != 0 && errno == EINTR)
                 ;
-            reap(pid, status);
+            io_reap_child(pid, status);
             return 1;
         }
         nanosleep(&nap, NULL);

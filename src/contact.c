@@ -114,6 +114,13 @@ int shimmy_spot_check(const shimmy_spot *s, shimmy_error *err)
  * depend on the direction alone). Returns k. */
 static int kinematics(const shimmy_spot *spot, double *v1, double *v2, double omega, double *aw)
 {
+    /* the usual case, on the hot path: no scaling, a few compares */
+    const double aw0 = spot->a * omega;
+    const double big = fmax(fmax(fabs(*v1), fabs(*v2)), fabs(aw0));
+    if (big == 0.0 || (big >= 0x1p-500 && big < 0x1p501)) {
+        *aw = aw0;
+        return 0;
+    }
     int k = INT_MIN;
     const double c[3] = {*v1, *v2, omega};
     for (int i = 0; i < 3; i++)
@@ -126,7 +133,7 @@ static int kinematics(const shimmy_spot *spot, double *v1, double *v2, double om
     *v1 = ldexp(*v1, -k);
     *v2 = ldexp(*v2, -k);
     /* a omega itself may overflow (then a 2^-k omega cannot) */
-    *aw = isfinite(spot->a * omega) ? ldexp(spot->a * omega, -k) : ldexp(spot->a, -k) * omega;
+    *aw = isfinite(aw0) ? ldexp(aw0, -k) : ldexp(spot->a, -k) * omega;
     return k;
 }
 

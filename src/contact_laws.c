@@ -31,6 +31,7 @@
  * elliptic integrals K, E of the ellipse (arithmetic-geometric mean), or, for aspects within 2.5 %
  * of 1 where their formulas cancel, the midpoint rule (exponentially convergent there).
  */
+#include <float.h>
 #include <math.h>
 
 #include "contact_internal.h"
@@ -154,7 +155,8 @@ void contact_pade_moments(const contact_shape *shape, double v1, double v2, doub
     const double Tt = k.T1 + k.T2;
     /* u^3 / (I11 v1^2 + I22 v2^2) and its split, in the direction (c, s) of v so that a slip
      * far smaller than the spin (u^2 underflowing) does not make 0/0 */
-    const double uh = hypot(v1, v2), c = uh > 0.0 ? v1 / uh : 0.0, sn = uh > 0.0 ? v2 / uh : 0.0;
+    const double uh = u2 >= DBL_MIN ? u : hypot(v1, v2);
+    const double c = uh > 0.0 ? v1 / uh : 0.0, sn = uh > 0.0 ? v2 / uh : 0.0;
     const double Qd = k.I11 * c * c + k.I22 * sn * sn;
     const double Cu = uh > 0.0 ? Tt * uh / Qd : 0.0;
     /* torque shares of m2, m3: pure-spin split (T2, T1) blended into the pure-sliding one */

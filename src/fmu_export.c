@@ -217,14 +217,11 @@ static int zip_write(const char *path, const zip_entry *e, int n, shimmy_error *
 static int pack(const char *path, const zip_entry *e, int n, shimmy_error *err)
 {
     char tmp[4200];
-    if (io_temp_name(path, tmp, sizeof tmp) != 0)
+    if (io_temp_begin(path, tmp, sizeof tmp) != 0)
         return shimmy_error_set(err, SHIMMY_EINVAL, "fmu: output path too long: %s", path);
-    io_remove_stale(path); /* what killed runs left under this name */
-    io_track_temp(tmp);
     int rc = zip_write(tmp, e, n, err);
     if (rc) {
-        remove(tmp);
-        io_untrack_temp(tmp);
+        io_temp_drop(tmp);
         return rc;
     }
     return io_rename_durable(tmp, path, err);

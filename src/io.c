@@ -82,12 +82,10 @@ const char *io_companion(const void *anchor, const char *env, const char *const 
 FILE *shimmy_file_begin(const char *path, char *tmp_path, size_t tmp_size, shimmy_error *err)
 {
     /* pid in the name: parallel writers of the same path never share a temporary. */
-    if (io_temp_name(path, tmp_path, tmp_size) != 0) {
+    if (io_temp_begin(path, tmp_path, tmp_size) != 0) {
         shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", path);
         return NULL;
     }
-    io_remove_stale(path); /* what killed runs left under this name */
-    io_track_temp(tmp_path);
     FILE *f = fopen(tmp_path, "w");
     if (!f) {
         int e = errno;
@@ -124,8 +122,7 @@ int io_rename_durable(const char *tmp, const char *path, shimmy_error *err)
 {
     if (rename(tmp, path) != 0) {
         int e = errno;
-        remove(tmp);
-        io_untrack_temp(tmp);
+        io_temp_drop(tmp);
         return shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", path, tmp,
                                 strerror(e));
     }
@@ -147,8 +144,7 @@ int shimmy_file_commit(FILE *f, const char *tmp_path, const char *path, shimmy_e
     if (fclose(f) != 0 && !bad)
         bad = 1, e = errno;
     if (bad) {
-        remove(tmp_path);
-        io_untrack_temp(tmp_path);
+        io_temp_drop(tmp_path);
         return shimmy_error_set(err, SHIMMY_EIO, "%s: write failed: %s", path,
                                 e ? strerror(e) : "stream error");
     }
@@ -159,8 +155,7 @@ void shimmy_file_abort(FILE *f, const char *tmp_path)
 {
     if (f)
         fclose(f);
-    remove(tmp_path);
-    io_untrack_temp(tmp_path);
+    io_temp_drop(tmp_path);
 }
 
 int shimmy_mkdir_p(const char *path, shimmy_error *err)
@@ -250,18 +245,13 @@ static int write_script(int fd, const char *s)
     return e;
 }
 
-/* Wait for pid; it leaves the registry before it is reaped (its pid cannot be taken by
- * another process while shimmy_cleanup may still kill it). 0, or an errno. */
+/* Wait for pid to end, then reap it (io_reap_child). 0, or an errno. */
 static int wait_child(pid_t pid, int *status)
 {
     siginfo_t si;
     while (waitid(P_PID, (id_t)pid, &si, WEXITED | WNOWAIT) != 0 && errno == EINTR)
         ;
-    io_untrack_child(pid);
-    while (waitpid(pid, status, 0) < 0)
-        if (errno != EINTR)
-            return errno;
-    return 0;
+    return io_reap_child(pid, status);
 }
 
 int shimmy_gnuplot(const char *script, shimmy_error *err)
@@ -343,20 +333,16 @@ static int finish_figure(const char *tmp, const char *path, shimmy_error *err)
 int shimmy_gnuplot_commit(const char *script, int n, const char *const *tmp_paths,
                           const char *const *paths, shimmy_error *err)
 {
-    for (int i = 0; i < n; i++) {
-        io_remove_stale(paths[i]); /* what killed runs left under these names */
-        io_track_temp(tmp_paths[i]);
-    }
+    for (int i = 0; i < n; i++)
+        io_temp_claim(paths[i], tmp_paths[i]);
     /* gnuplot does not tell a failed write: every figure checked before any is renamed */
     int rc = shimmy_gnuplot(script, err);
     for (int i = 0; i < n && !rc; i++)
         rc = finish_figure(tmp_paths[i], paths[i], err);
     for (int i = 0; i < n && !rc; i++)
         rc = io_rename_durable(tmp_paths[i], paths[i], err);
-    for (int i = 0; i < n && rc; i++) {
-        remove(tmp_paths[i]);
-        io_untrack_temp(tmp_paths[i]);
-    }
+    for (int i = 0; i < n && rc; i++)
+        io_temp_drop(tmp_paths[i]);
     return rc;
 }
 

@@ -134,6 +134,15 @@ void shimmy_cleanup(void)
     errno = saved;
 }
 
+int io_reap_child(pid_t pid, int *status)
+{
+    io_untrack_child(pid);
+    while (waitpid(pid, status, 0) < 0)
+        if (errno != EINTR)
+            return errno;
+    return 0;
+}
+
 pid_t io_fork_tracked(void)
 {
     sigset_t all, old;
@@ -250,6 +259,26 @@ int io_temp_name(const char *path, char *tmp, size_t size)
 {
     int n = snprintf(tmp, size, "%s.%ld.tmp", path, (long)getpid());
     return n < 0 || (size_t)n >= size ? -1 : 0;
+}
+
+void io_temp_claim(const char *path, const char *tmp)
+{
+    io_remove_stale(path);
+    io_track_temp(tmp);
+}
+
+int io_temp_begin(const char *path, char *tmp, size_t size)
+{
+    if (io_temp_name(path, tmp, size))
+        return -1;
+    io_temp_claim(path, tmp);
+    return 0;
+}
+
+void io_temp_drop(const char *tmp)
+{
+    remove(tmp);
+    io_untrack_temp(tmp);
 }
 
 /* s[0..n-1] as a pid printed by %ld (digits, no leading zero), or -1. */

@@ -41,6 +41,16 @@ enum { IO_TEMP_SLOTS = 64, IO_CHILD_SLOTS = 16, IO_DIR_SLOTS = 8, IO_SLOT_PATH =
 /* The temporary name of path: "path.PID.tmp" (PID ours). 0, or -1 if it does not fit. */
 int io_temp_name(const char *path, char *tmp, size_t size);
 
+/* About to write tmp for path: remove what killed runs left beside path (io_remove_stale),
+ * then track tmp (shimmy_cleanup removes it). */
+void io_temp_claim(const char *path, const char *tmp);
+
+/* io_temp_name, then io_temp_claim: 0, or -1 if the name does not fit. */
+int io_temp_begin(const char *path, char *tmp, size_t size);
+
+/* A temporary given up: removed, and out of the registry. */
+void io_temp_drop(const char *tmp);
+
 /* The pid in name if it is exactly "base.PID.tmp" (PID decimal, no sign or leading zero),
  * else -1. */
 long io_stale_pid(const char *name, const char *base);
@@ -70,6 +80,10 @@ int io_track_child(pid_t pid);
 void io_untrack_child(pid_t pid);
 int io_track_dir(const char *path);
 void io_untrack_dir(const char *path);
+
+/* Reap pid, which has ended (seen with waitid's WNOWAIT): it leaves the registry first, so that
+ * shimmy_cleanup never kills its pid once another process may have it. 0, or the errno. */
+int io_reap_child(pid_t pid, int *status);
 
 /* fork() with every signal blocked across it, the child tracked before any handler runs in
  * the parent. In the child (0 returned): the caller's signal mask back, SIGKILL when the

@@ -78,26 +78,20 @@ int sweep_journal_create(const shimmy_sweep *s, const char *path, shimmy_error *
         return shimmy_error_set(err, SHIMMY_ENOMEM, "sweep: out of memory");
     size_t n = strlen(h);
     char tmp[SWEEP_PATH_MAX + 32];
-    if (io_temp_name(path, tmp, sizeof tmp)) {
+    if (io_temp_begin(path, tmp, sizeof tmp)) { /* and what a killed run left */
         free(h);
         return shimmy_error_set(err, SHIMMY_EINVAL, "%s: path too long", path);
     }
-    io_remove_stale(path); /* what a run killed while it made this journal left */
-    io_track_temp(tmp);
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     int rc = SHIMMY_OK;
     if (fd < 0 || sweep_write_all(fd, h, n) != 0 || fsync(fd) != 0)
         rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot write: %s", tmp, strerror(errno));
     if (fd >= 0 && close(fd) != 0 && rc == SHIMMY_OK)
         rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot write: %s", tmp, strerror(errno));
-    if (rc == SHIMMY_OK && rename(tmp, path) != 0)
-        rc = shimmy_error_set(err, SHIMMY_EIO, "%s: cannot rename from %s: %s", path, tmp,
-                              strerror(errno));
-    if (rc != SHIMMY_OK)
-        remove(tmp);
+    if (rc == SHIMMY_OK)
+        rc = io_rename_durable(tmp, path, err);
     else
-        io_sync_dir(path);
-    io_untrack_temp(tmp);
+        io_temp_drop(tmp);
     free(h);
     return rc;
 }
